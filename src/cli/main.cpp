@@ -12,11 +12,13 @@
 #include "common/version.h"
 
 int main(int argc, char** argv) {
-  // OpenMP threads that spin while they wait starve everything else on a shared workstation
-  // (and each other when a machine is oversubscribed): unless the user chose a policy, run with
-  // passive waiting. libgomp reads the variable at start-up, so set it and start again.
-  if (!std::getenv("OMP_WAIT_POLICY")) {
-    setenv("OMP_WAIT_POLICY", "passive", 1);
+  // OpenMP threads that spin long while they wait starve everything else on a shared workstation
+  // (and each other when a machine is oversubscribed), while threads that sleep at once pay a
+  // futex wake-up at every parallel region (a third of the 2-thread speed on a quiet machine).
+  // Unless the user chose a policy, spin briefly (about 10 us) and then sleep. libgomp reads the
+  // variables at start-up, so set them and start again.
+  if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) {
+    setenv("GOMP_SPINCOUNT", "10000", 1);
     execv("/proc/self/exe", argv);  // returns only on failure: then go on as we are
   }
   CLI::App app{"cargoslip: DEM calibration of iron ore and cargo-slip prediction for bulk carriers"};

@@ -481,6 +481,32 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
   build_ids_ = p_.id;
   prev_index_.resize(n);
   for (std::size_t i = 0; i < n; ++i) prev_index_[i] = static_cast<std::uint32_t>(i);
+  balance_threads(xs);
+}
+
+void Simulation::balance_threads(const std::vector<Vec3>& xs) {
+  // Relative costs measured with callgrind on a settled bed: a listed pair that is not touching
+  // ~1, a touching pair ~6; a particle's sum over the accumulators ~1, each wall candidate ~4.
+  const int T = nt_;
+  const std::size_t n = p_.size(), np = pair_j_.size();
+  auto split = [T](std::vector<std::size_t>& out, std::size_t count, auto weight) {
+    out.assign(T + 1, count);
+    out[0] = 0;
+    double total = 0;
+    for (std::size_t k = 0; k < count; ++k) total += weight(k);
+    double acc = 0;
+    int t = 1;
+    for (std::size_t k = 0; k < count && t < T; ++k) {
+      acc += weight(k);
+      while (t < T && acc >= total * t / T) out[t++] = k + 1;
+    }
+  };
+  split(pair_split_, np, [&](std::size_t k) {
+    const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+    const double rs = p_.radius[i] + p_.radius[j];
+    return minimum_image(xs[i] - xs[j]).squaredNorm() < rs * rs ? 6.0 : 1.0;
+  });
+  split(part_split_, n, [&](std::size_t i) { return 1.0 + 4.0 * (wrow_[i + 1] - wrow_[i]); });
 }
 
 // ---------------------------------------------------------------- forces
@@ -505,12 +531,16 @@ void Simulation::compute_forces() {
     // atomics); the sum over threads is taken in thread order, so a given thread count always
     // gives the same bits.
     const int t = omp_get_thread_num();
+    const int nth = omp_get_num_threads();
+    const bool balanced = nth == nt_ && pair_split_.size() == static_cast<std::size_t>(nt_) + 1 &&
+                          pair_split_.back() == np && part_split_.back() == n;
     Vec3* F = acc_f_[t].data();
     Vec3* M = acc_t_[t].data();
     std::fill(acc_f_[t].begin(), acc_f_[t].end(), Vec3::Zero());
     std::fill(acc_t_[t].begin(), acc_t_[t].end(), Vec3::Zero());
-#pragma omp for schedule(static) nowait
-    for (std::size_t k = 0; k < np; ++k) {
+    const std::size_t k_lo = balanced ? pair_split_[t] : np * t / nth;
+    const std::size_t k_hi = balanced ? pair_split_[t + 1] : np * (t + 1) / nth;
+    for (std::size_t k = k_lo; k < k_hi; ++k) {
       const std::uint32_t i = pair_i_[k], j = pair_j_[k];
       Vec3 d = x[i] - x[j];
       if (periodic) d = minimum_image(d);
@@ -537,8 +567,9 @@ void Simulation::compute_forces() {
       M[j] += -crj * nxF - res.roll_torque;
     }
 #pragma omp barrier
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t i_lo = balanced ? part_split_[t] : n * t / nth;
+    const std::size_t i_hi = balanced ? part_split_[t + 1] : n * (t + 1) / nth;
+    for (std::size_t i = i_lo; i < i_hi; ++i) {
       Vec3 f = mass[i] * settings_.gravity;
       Vec3 tq = Vec3::Zero();
       for (int q = 0; q < nt_; ++q) {
@@ -742,6 +773,7 @@ void Simulation::step(std::int64_t nsteps) {
     dt_checked_ = true;
   }
   const double dt = settings_.dt;
+  bool kick_pending = false;
   for (std::int64_t s = 0; s < nsteps; ++s) {
     if (need_build_) {
       update_walls(time_);
@@ -774,11 +806,17 @@ void Simulation::step(std::int64_t nsteps) {
     const Vec3* x0 = x0_.data();
     const double* im = p_.inv_mass.data();
     const double* iI = p_.inv_inertia.data();
+    // Velocity Verlet. The closing half kick of the previous step (with the forces computed at
+    // its end) is done here, in the same pass as this step's opening half kick: the same two
+    // additions in the same order as two passes, so the same bits, in one parallel region fewer.
+    const int kicks = kick_pending ? 2 : 1;
     if (!periodic) {
 #pragma omp parallel for schedule(static) num_threads(nt_) reduction(max : maxd2) reduction(|| : out)
       for (std::size_t i = 0; i < n; ++i) {
-        pv[i] += (0.5 * dt * im[i]) * pf[i];
-        pw[i] += (0.5 * dt * iI[i]) * pt[i];
+        for (int k = 0; k < kicks; ++k) {
+          pv[i] += (0.5 * dt * im[i]) * pf[i];
+          pw[i] += (0.5 * dt * iI[i]) * pt[i];
+        }
         px[i] += dt * pv[i];
         maxd2 = std::max(maxd2, (px[i] - x0[i]).squaredNorm());
         out |= (px[i].array() < lo.array()).any() || (px[i].array() > hi.array()).any();
@@ -786,8 +824,10 @@ void Simulation::step(std::int64_t nsteps) {
     } else {
 #pragma omp parallel for schedule(static) num_threads(nt_) reduction(max : maxd2) reduction(|| : out)
       for (std::size_t i = 0; i < n; ++i) {
-        pv[i] += (0.5 * dt * im[i]) * pf[i];
-        pw[i] += (0.5 * dt * iI[i]) * pt[i];
+        for (int k = 0; k < kicks; ++k) {
+          pv[i] += (0.5 * dt * im[i]) * pf[i];
+          pw[i] += (0.5 * dt * iI[i]) * pt[i];
+        }
         px[i] += dt * pv[i];
         wrap(px[i]);
         maxd2 = std::max(maxd2, minimum_image(px[i] - x0[i]).squaredNorm());
@@ -801,12 +841,15 @@ void Simulation::step(std::int64_t nsteps) {
     const double maxd = std::sqrt(maxd2);
     if (need_build_ || maxd > 0.5 * skin_ || maxd + max_wall_displacement(time_) > skin_) rebuild();
     compute_forces();
-#pragma omp parallel for schedule(static) num_threads(nt_)
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      p_.v[i] += (0.5 * dt * p_.inv_mass[i]) * p_.f[i];
-      p_.omega[i] += (0.5 * dt * p_.inv_inertia[i]) * p_.torque[i];
-    }
     ++step_;
+    kick_pending = s + 1 < nsteps;
+    if (!kick_pending) {
+#pragma omp parallel for schedule(static) num_threads(nt_)
+      for (std::size_t i = 0; i < p_.size(); ++i) {
+        p_.v[i] += (0.5 * dt * p_.inv_mass[i]) * p_.f[i];
+        p_.omega[i] += (0.5 * dt * p_.inv_inertia[i]) * p_.torque[i];
+      }
+    }
   }
 }
 

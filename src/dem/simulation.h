@@ -146,6 +146,7 @@ class Simulation {
   void update_walls(double t);
   void rebuild(bool sort_allowed = true);
   void build_lists(const std::vector<Vec3>& xs);
+  void balance_threads(const std::vector<Vec3>& xs);
   void compute_forces();
   void compute_wall_contacts(std::size_t i);
   double max_wall_displacement(double t) const;
@@ -171,6 +172,11 @@ class Simulation {
   std::vector<std::uint32_t> pair_i_, pair_j_;
   std::vector<ContactHistory> pair_h_;
   std::vector<std::vector<Vec3>> acc_f_, acc_t_;  // per-thread force/torque accumulators
+  // Each thread's share of the pairs [pair_split_[t], pair_split_[t+1]) and of the particles
+  // (sum and walls), balanced at every build by the expected cost (a pair in contact or a
+  // particle near a wall costs more than a pair or particle merely listed). A function of the
+  // state and the thread count only, so the same thread count gives the same bits.
+  std::vector<std::size_t> pair_split_, part_split_;
   // Wall candidates per particle (CSR) and wall contact slots.
   std::vector<std::uint32_t> wrow_;
   std::vector<std::int64_t> wcand_;            // wall keys
