@@ -290,18 +290,21 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
   for (std::size_t c = 0; c < nc; ++c) cell_start_[c + 1] += cell_start_[c];
   order_.resize(n);
   {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    std::vector<std::uint32_t>& fill = cell_fill_;
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) order_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
   }
 
   // Old lists (for history transfer), indexed by the previous build's indices.
-  std::vector<std::uint32_t> old_row;
+  // (Kept as members and swapped, so their memory is reused build after build: fresh
+  // allocations of this size cost a page fault per 4 KiB.)
+  std::vector<std::uint32_t>& old_row = old_row_;
   old_row.swap(row_);
-  std::vector<std::uint32_t> old_j;
+  std::vector<std::uint32_t>& old_j = old_j_;
   old_j.swap(pair_j_);
-  std::vector<ContactHistory> old_h;
+  std::vector<ContactHistory>& old_h = old_h_;
   old_h.swap(pair_h_);
-  std::vector<std::array<WallContact, kWallSlots>> old_ws;
+  std::vector<std::array<WallContact, kWallSlots>>& old_ws = old_ws_;
   old_ws.swap(wslots_);
   const std::size_t old_n = old_row.empty() ? 0 : old_row.size() - 1;
 
@@ -321,6 +324,7 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
   wrow_.assign(n + 1, 0);
   std::vector<std::size_t> chunk_pairs(T + 1, 0), chunk_walls(T + 1, 0);
   const double skin = skin_;
+  const bool any_periodic = settings_.periodic[0] || settings_.periodic[1] || settings_.periodic[2];
 
 #pragma omp parallel num_threads(T)
   {
@@ -339,6 +343,13 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
       // Distinct neighbour cells (periodic wrap may alias when there are < 3 cells).
       int cells[27];
       int ncells = 0;
+      if (!any_periodic) {
+        // In increasing cell index order already (z, then y, then x), no aliasing.
+        for (int z = std::max(0, k[2] - 1); z <= std::min(ncell_[2] - 1, k[2] + 1); ++z)
+          for (int y = std::max(0, k[1] - 1); y <= std::min(ncell_[1] - 1, k[1] + 1); ++y)
+            for (int x = std::max(0, k[0] - 1); x <= std::min(ncell_[0] - 1, k[0] + 1); ++x)
+              cells[ncells++] = (z * ncell_[1] + y) * ncell_[0] + x;
+      } else {
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
@@ -357,13 +368,15 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
             if (!dup) cells[ncells++] = c;
           }
       std::sort(cells, cells + ncells);
+      }
       for (int m = 0; m < ncells; ++m) {
         const int c = cells[m];
         for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
           const std::uint32_t j = order_[s];
           if (j <= i) continue;
           const double cut = ri + p_.radius[j] + skin;
-          if (minimum_image(xs[i] - xs[j]).squaredNorm() < cut * cut) {
+          const Vec3 dij = any_periodic ? minimum_image(xs[i] - xs[j]) : Vec3(xs[i] - xs[j]);
+          if (dij.squaredNorm() < cut * cut) {
             J.push_back(j);
             ++cnt;
           }

@@ -172,6 +172,10 @@ class Simulation {
   std::vector<std::uint32_t> pair_i_, pair_j_;
   std::vector<ContactHistory> pair_h_;
   std::vector<std::vector<Vec3>> acc_f_, acc_t_;  // per-thread force/torque accumulators
+  // The previous build's lists (history transfer), kept so their memory is reused.
+  std::vector<std::uint32_t> old_row_, old_j_;
+  std::vector<ContactHistory> old_h_;
+  std::vector<std::array<WallContact, kWallSlots>> old_ws_;
   // Each thread's share of the pairs [pair_split_[t], pair_split_[t+1]) and of the particles
   // (sum and walls), balanced at every build by the expected cost (a pair in contact or a
   // particle near a wall costs more than a pair or particle merely listed). A function of the
@@ -193,7 +197,7 @@ class Simulation {
   std::vector<std::vector<std::uint32_t>> scratch_j_;
   std::vector<std::vector<std::int64_t>> scratch_w_;
   // Cell grid scratch.
-  std::vector<std::uint32_t> cell_start_, cell_of_, order_;
+  std::vector<std::uint32_t> cell_start_, cell_of_, order_, cell_fill_;
   std::array<int, 3> ncell_{1, 1, 1};
   Vec3 cell_size_;
 };
