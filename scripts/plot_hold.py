@@ -107,6 +107,9 @@ def find_onset(t, a, m, threshold, duration, t_from, skip_start_transient=True):
     while i0 < n and t[i0] < t_from:
         i0 += 1
     if skip_start_transient:
+        # the sample at the roll's start is the cargo before the hold moved (see slip_detector.h)
+        while i0 < n and t[i0] <= t_from:
+            i0 += 1
         while i0 < n and m[i0] > threshold:
             i0 += 1
     for i in range(i0, n):

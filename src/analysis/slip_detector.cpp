@@ -61,8 +61,12 @@ SlipOnset find_onset(const std::vector<double>& t, const std::vector<double>& a,
   if (a.size() != n || m.size() != n) throw std::invalid_argument("find_onset: series differ in length");
   std::size_t i0 = 0;
   while (i0 < n && t[i0] < t_from) ++i0;
-  if (skip_start_transient)
+  if (skip_start_transient) {
+    // The sample at the roll's start is the state before the hold moved: the spin-up transient
+    // follows it, so it must not count as the "at or below" sample that ends the transient.
+    while (i0 < n && t[i0] <= t_from) ++i0;
     while (i0 < n && m[i0] > threshold) ++i0;
+  }
   for (std::size_t i = i0; i < n; ++i) {
     if (!(m[i] > threshold)) continue;
     bool stays = true;

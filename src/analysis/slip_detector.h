@@ -59,8 +59,8 @@ struct SlipOnset {
 
 /// First sample i (with time >= t_from) where mass[i] > threshold and every later sample with
 /// time <= time[i] + duration also exceeds it (and the series reaches time[i] + duration).
-/// skip_start_transient: the search begins only at the first sample (time >= t_from) whose mass is
-/// at or below the threshold, so a slipped mass already above it when the search starts (the cargo
+/// skip_start_transient: the search begins only at the first sample after t_from (time > t_from:
+/// the sample at t_from is the state before the hold moved) whose mass is at or below the threshold, so a slipped mass already above it when the search starts (the cargo
 /// spinning up when the hold starts rolling at its full rate) is not an onset.
 SlipOnset find_onset(const std::vector<double>& time, const std::vector<double>& angle,
                      const std::vector<double>& mass, double threshold, double duration,

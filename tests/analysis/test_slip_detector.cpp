@@ -170,3 +170,24 @@ TEST(SlipDetector, FailureSurfaceNamesTheMovedBlock) {
 }
 
 }  // namespace
+
+TEST(SlipDetector, SpinUpAfterAQuietRollStartIsNoOnset) {
+  // The hold starts rolling at t = 1.0 s at its full rate: the sample at 1.0 s is still the cargo at
+  // rest (0 kg), then the cargo spins up (a slipped mass far above the threshold that decays by
+  // 1.3 s), then a real slip from 2.0 s on. The onset is 2.0 s, not the spin-up.
+  std::vector<double> t, a, m;
+  for (int k = 0; k <= 150; ++k) {
+    const double tk = 0.02 * k;
+    t.push_back(tk);
+    a.push_back(tk > 1.0 ? 0.07 * (tk - 1.0) : 0.0);
+    double mk = 0.0;
+    if (tk > 1.0 + 1e-12 && tk < 1.3) mk = 500.0 * (1.3 - tk) / 0.3 + 20.0;
+    else if (tk >= 2.0 - 1e-12) mk = 50.0;
+    m.push_back(mk);
+  }
+  auto on = cs::analysis::find_onset(t, a, m, 10.0, 0.2, 1.0, true);
+  ASSERT_TRUE(on.found);
+  EXPECT_NEAR(on.time, 2.0, 1e-12);
+  // Without skipping the transient the spin-up is (wrongly, for a hold) the onset.
+  EXPECT_NEAR(cs::analysis::find_onset(t, a, m, 10.0, 0.2, 1.0, false).time, 1.02, 1e-12);
+}
