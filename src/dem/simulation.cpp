@@ -304,8 +304,7 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
   old_j.swap(pair_j_);
   std::vector<ContactHistory>& old_h = old_h_;
   old_h.swap(pair_h_);
-  std::vector<std::array<WallContact, kWallSlots>>& old_ws = old_ws_;
-  old_ws.swap(wslots_);
+
   const std::size_t old_n = old_row.empty() ? 0 : old_row.size() - 1;
 
   // Saved contacts (restart): by particle ids.
@@ -473,8 +472,8 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
   }
 
   // Wall contact slots follow their particle.
-  wslots_.assign(n, {});
   if (from_saved) {
+    wslots_.assign(n, {});
     for (std::size_t i = 0; i < n; ++i) index_of_id[p_.id[i]] = static_cast<std::uint32_t>(i);
     std::vector<int> used(n, 0);
     for (const auto& c : pending_contacts_) {
@@ -486,9 +485,27 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
     }
     pending_contacts_.clear();
   } else {
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t o = prev_index_[i];
-      if (o != kNone && o < old_ws.size()) wslots_[i] = old_ws[o];
+    // Without a sort the particles only moved down (removals) or were appended: move the slots
+    // forward in place (slot o >= i is read before it is overwritten). A sort permutes: copy.
+    const std::size_t old_size = wslots_.size();
+    bool forward = true;
+    for (std::size_t i = 0; i < n && forward; ++i) forward = prev_index_[i] == kNone || prev_index_[i] >= i;
+    if (forward) {
+      if (wslots_.size() < n) wslots_.resize(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t o = prev_index_[i];
+        if (o == kNone || o >= old_size) wslots_[i] = {};
+        else if (o != i) wslots_[i] = wslots_[o];
+      }
+      wslots_.resize(n);
+    } else {
+      std::vector<std::array<WallContact, kWallSlots>> old_ws;
+      old_ws.swap(wslots_);
+      wslots_.assign(n, {});
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t o = prev_index_[i];
+        if (o != kNone && o < old_ws.size()) wslots_[i] = old_ws[o];
+      }
     }
   }
   build_ids_ = p_.id;
@@ -910,14 +927,19 @@ Stats Simulation::stats() const {
 
 std::size_t Simulation::bytes_per_particle(int threads) {
   // Particle arrays (x, v, omega, f, torque, radius, mass, 1/m, 1/I, id, material), build
-  // positions, CSR rows, cell index and order, previous index, build ids, wall rows, wall slots,
-  // and the per-thread force/torque accumulators.
+  // positions, CSR rows (and the previous build's), cell index and order, previous index, build
+  // ids, wall rows, wall slots, one wall candidate (list and build scratch: 2 x 8 B; most
+  // particles have none, those at a wall one to three), and the per-thread force/torque
+  // accumulators.
   return 5 * sizeof(Vec3) + 4 * sizeof(double) + sizeof(std::int64_t) + sizeof(std::int32_t) + sizeof(Vec3) +
-         5 * sizeof(std::uint32_t) + sizeof(std::int64_t) + sizeof(std::uint32_t) +
-         kWallSlots * sizeof(WallContact) + static_cast<std::size_t>(std::max(threads, 1)) * 2 * sizeof(Vec3);
+         6 * sizeof(std::uint32_t) + sizeof(std::int64_t) + sizeof(std::uint32_t) +
+         kWallSlots * sizeof(WallContact) + 2 * sizeof(std::int64_t) +
+         static_cast<std::size_t>(std::max(threads, 1)) * 2 * sizeof(Vec3);
 }
 std::size_t Simulation::bytes_per_pair() {
-  return 2 * sizeof(std::uint32_t) + sizeof(ContactHistory);  // pair_i, pair_j, history
+  // pair_i, pair_j, history, the previous build's j and history (kept for the transfer), and the
+  // build's per-thread scratch j.
+  return 4 * sizeof(std::uint32_t) + 2 * sizeof(ContactHistory);
 }
 
 // ---------------------------------------------------------------- restart

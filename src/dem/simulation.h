@@ -175,7 +175,6 @@ class Simulation {
   // The previous build's lists (history transfer), kept so their memory is reused.
   std::vector<std::uint32_t> old_row_, old_j_;
   std::vector<ContactHistory> old_h_;
-  std::vector<std::array<WallContact, kWallSlots>> old_ws_;
   // Each thread's share of the pairs [pair_split_[t], pair_split_[t+1]) and of the particles
   // (sum and walls), balanced at every build by the expected cost (a pair in contact or a
   // particle near a wall costs more than a pair or particle merely listed). A function of the
