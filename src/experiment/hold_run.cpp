@@ -91,18 +91,7 @@ double pile_top(const dem::Particles& p, const HoldLoading& L, double region_bot
   return top;
 }
 
-struct Frame {
-  double time = 0;
-  HoldPose pose;
-  std::vector<std::int64_t> id;
-  std::vector<Vec3> x;
-  std::vector<double> mass;
-};
-
-Frame grab(const dem::Simulation& sim, const HoldPose& pose) {
-  const auto& p = sim.particles();
-  return {sim.time(), pose, p.id, p.x, p.mass};
-}
+HoldFrame grab(const dem::Simulation& sim, const HoldPose& pose) { return hold_frame(sim.particles(), sim.time(), pose); }
 
 nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -113,6 +102,28 @@ std::string csv_number(double v) {
 }
 
 }  // namespace
+
+HoldPose hold_pose(const HoldExperiment& h, double tau) {
+  HoldPose p;
+  p.angle = h.roll.angle(tau);
+  p.rate = h.roll.rate(tau);
+  p.axis_point = Vec3(h.geometry.roll_axis_x, 0, h.geometry.roll_axis_z);
+  p.axis = -Vec3::UnitY();
+  return p;
+}
+
+analysis::SlipRule hold_slip_rule(const HoldExperiment& h) {
+  const Experiment& e = h.base;
+  analysis::SlipRule rule;
+  rule.speed = h.slip.speed;
+  rule.mass = h.slip.mass_fraction * static_cast<double>(e.charge_particles()) * e.particle.mass();
+  rule.duration = h.slip.duration;
+  return rule;
+}
+
+HoldFrame hold_frame(const dem::Particles& p, double time, const HoldPose& pose) {
+  return {time, pose, p.id, p.x, p.mass};
+}
 
 HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const HoldOptions& opt) {
   const auto t_wall0 = std::chrono::steady_clock::now();
@@ -128,15 +139,7 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
   auto roll_start = std::make_shared<double>(std::numeric_limits<double>::infinity());
   Scenario sc = build_hold_scenario(h, e.threads, roll_start);
   dem::Simulation& sim = *sc.sim;
-  const dem::Vec3 axis_point(h.geometry.roll_axis_x, 0, h.geometry.roll_axis_z);
-  auto pose_at = [&](double t) {
-    HoldPose p;
-    p.angle = h.roll.angle(t - *roll_start);
-    p.rate = h.roll.rate(t - *roll_start);
-    p.axis_point = axis_point;
-    p.axis = -Vec3::UnitY();
-    return p;
-  };
+  auto pose_at = [&](double t) { return hold_pose(h, t - *roll_start); };
 
   // Loading: the shared box inserter, with its region following the pile (a trimming spout kept
   // `clearance` above the pile under it, never above the hatch) and, for a stream, round.
@@ -167,15 +170,10 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
   std::unique_ptr<SnapshotSeries> series;
   if (folder && opt.snapshots) series = std::make_unique<SnapshotSeries>(folder->dir());
 
-  const double cargo_mass_target = static_cast<double>(e.charge_particles()) * e.particle.mass();
-  analysis::SlipRule rule;
-  rule.speed = h.slip.speed;
-  rule.mass = h.slip.mass_fraction * cargo_mass_target;
-  rule.duration = h.slip.duration;
-  analysis::SlipMonitor monitor(rule);
+  analysis::SlipMonitor monitor(hold_slip_rule(h));
 
   std::string phase_name;
-  std::optional<Frame> at_max_roll;
+  std::optional<HoldFrame> at_max_roll;
   SequenceRunner runner(e, sc, &feed, progress);
   SequenceHooks hooks;
   if (series) hooks.snapshot = [&](const dem::Simulation& s) { series->write(s.particles(), s.time()); };
@@ -199,7 +197,7 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
     if (!at_max_roll && s.time() - *roll_start >= h.roll.out_time - 1e-9) at_max_roll = grab(s, pose);
   };
 
-  std::optional<Frame> before;
+  std::optional<HoldFrame> before;
   for (std::size_t i = 0; i < e.phases.size(); ++i) {
     const PhaseSpec& ph = e.phases[i];
     phase_name = ph.name;
@@ -213,16 +211,36 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
     out.phases.push_back(rec);
     if (ph.name == h.roll.phase) out.roll_end = sim.time();
   }
-  const Frame after = grab(sim, pose_at(sim.time()));
-  if (!at_max_roll) at_max_roll = after;
+  HoldRunRecord rec;
+  rec.before = std::move(before);
+  rec.at_max_roll = std::move(at_max_roll);
+  rec.after = grab(sim, pose_at(sim.time()));
+  rec.final_particles = &sim.particles();
+  rec.inserted = static_cast<std::int64_t>(feed.inserted());
+  rec.lost = static_cast<std::int64_t>(sim.lost());
+  rec.spout_bottom = spout_bottom;
+  rec.time_step = sc.time_step;
+  finish_hold_run(out, monitor, rec, opt, folder ? &*folder : nullptr, std::move(series), t_wall0);
+  return out;
+}
+
+void finish_hold_run(HoldOutcome& out, const analysis::SlipMonitor& monitor, const HoldRunRecord& rec,
+                     const HoldOptions& opt, RunFolder* folder, std::unique_ptr<SnapshotSeries> series,
+                     std::chrono::steady_clock::time_point t_wall0) {
+  const HoldExperiment& h = out.experiment;
+  const Experiment& e = h.base;
+  const HoldLoading& L = h.loading;
+  const analysis::SlipRule& rule = monitor.rule();
+  const HoldFrame& after = rec.after;
+  const HoldFrame& at_max = rec.at_max_roll ? *rec.at_max_roll : after;
   const double t_roll_end = out.roll_start + h.roll.out_time + h.roll.back_time;
 
   // Slip onset, centre of gravity, failure surface.
   out.onset = monitor.onset(out.roll_start);
-  out.particles = sim.particles().size();
-  const Frame& b = before ? *before : after;
+  out.particles = after.x.size();
+  const HoldFrame& b = rec.before ? *rec.before : after;
   out.cog_before = analysis::centre_of_gravity_in_hold(b.x, b.mass, b.pose);
-  out.cog_max_roll = analysis::centre_of_gravity_in_hold(at_max_roll->x, at_max_roll->mass, at_max_roll->pose);
+  out.cog_max_roll = analysis::centre_of_gravity_in_hold(at_max.x, at_max.mass, at_max.pose);
   out.cog_after = analysis::centre_of_gravity_in_hold(after.x, after.mass, after.pose);
   const analysis::FailureSurface fsurf = analysis::failure_surface(
       b.id, b.x, b.pose, after.id, after.x, after.pose, b.mass, h.slip.moved_distance, 4 * e.particle.diameter);
@@ -233,14 +251,15 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
   for (std::size_t i = 0; i < b.x.size(); ++i)
     pile_height = std::max(pile_height, analysis::to_hold_frame(b.pose, b.x[i]).z());
 
-  if (!before) out.status = "no_roll";
+  if (!rec.before) out.status = "no_roll";
   else if (!out.onset.found) out.status = out.status == "ok" ? "no_slip_detected" : out.status;
   out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall0).count();
 
   // Summary.
   nlohmann::json& j = out.summary;
   j["cargoslip_version"] = version();
-  j["experiment"] = {{"name", e.name}, {"kind", e.kind}, {"file", e0.base.source.string()}};
+  j["experiment"] = {{"name", e.name}, {"kind", e.kind}, {"file", e.source.string()}};
+  if (!rec.engine.is_null()) j["engine"] = rec.engine;
   j["case"] = h.describe_case();
   j["status"] = out.status;
   j["parameters"] = {{"mu_s", e.particle_material.friction},
@@ -256,20 +275,20 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
                      {"dt_s", e.numerics.dt}};
   j["material"] = opt.material.is_null() ? nlohmann::json("experiment file") : opt.material;
   j["time_step"] = {{"dt_s", e.numerics.dt},
-                    {"rayleigh_time_s", sc.time_step.rayleigh},
-                    {"hertz_time_s", sc.time_step.hertz},
-                    {"fraction_of_rayleigh", sc.time_step.fraction_rayleigh()}};
+                    {"rayleigh_time_s", rec.time_step.rayleigh},
+                    {"hertz_time_s", rec.time_step.hertz},
+                    {"fraction_of_rayleigh", rec.time_step.fraction_rayleigh()}};
   j["seed"] = e.seed;
   j["threads"] = e.threads;
   j["charge"] = {{"mass_kg", L.charge_mass},
                  {"particles", e.charge_particles()},
-                 {"inserted", feed.inserted()},
+                 {"inserted", rec.inserted},
                  {"in_hold_at_end", out.particles},
-                 {"lost", sim.lost()},
+                 {"lost", rec.lost},
                  {"mass_rate_kg_s", L.mass_rate},
                  {"mass_rate_t_h", L.mass_rate * 3.6},
                  {"source", L.source},
-                 {"spout_bottom_final_m", spout_bottom},
+                 {"spout_bottom_final_m", rec.spout_bottom},
                  {"pile_height_m", pile_height}};
   j["roll"] = {{"phase", h.roll.phase},
                {"profile", h.roll.profile},
@@ -358,9 +377,11 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
       for (const auto& q : geometry::hold_section(h.geometry)) os << q[0] << "," << q[1] << "\n";
       write_file_atomic(d / "hold_section.csv", os.str());
     }
-    write_frame_file(d / "final.h5", sim.particles(), sim.time());
+    write_frame_file(d / "final.h5", *rec.final_particles, after.time);
     j["files"] = {{"experiment", "experiment.toml"}, {"summary", "summary.json"}, {"timeseries", "timeseries.csv"},
                   {"section", "section.csv"},       {"hold_section", "hold_section.csv"}, {"final", "final.h5"}};
+    if (rec.extra_files.is_object())
+      for (auto it = rec.extra_files.begin(); it != rec.extra_files.end(); ++it) j["files"][it.key()] = it.value();
     if (series) {
       j["files"]["snapshots"] = "snapshots.h5";
       j["files"]["xdmf"] = "snapshots.xdmf";
@@ -380,7 +401,6 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
     folder->commit();
     out.run_folder = folder->final_path();
   }
-  return out;
 }
 
 }  // namespace cs::experiment

@@ -5,7 +5,9 @@
 // the centre-of-gravity shift. The hold's walls are one rigid group whose motion is defined on the
 // absolute simulated time, offset to the roll phase's start when that phase begins.
 #pragma once
+#include <chrono>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -17,7 +19,13 @@
 #include "experiment/rig_run.h"
 #include "experiment/sequence.h"
 
+namespace cs {
+class RunFolder;
+}
+
 namespace cs::experiment {
+
+class SnapshotSeries;
 
 struct HoldOptions {
   std::optional<std::filesystem::path> out_dir;  // none: nothing is written
@@ -63,5 +71,43 @@ Scenario build_hold_scenario(const HoldExperiment& e, int threads, std::shared_p
 
 /// Run the hold. InputError for bad input (nothing half-written is left in out_dir).
 HoldOutcome run_hold(const HoldExperiment& e, const RigOverrides& o, const HoldOptions& opt);
+
+// ---------------------------------------------------------------- shared by both engines
+/// The hold's pose (angle, rate about the roll axis) at time tau after the roll's start.
+analysis::HoldPose hold_pose(const HoldExperiment& h, double tau);
+/// The experiment's slip rule (mass threshold = mass_fraction x the charge's mass).
+analysis::SlipRule hold_slip_rule(const HoldExperiment& h);
+
+/// One particle state as the analysis needs it, with the hold's pose then.
+struct HoldFrame {
+  double time = 0;
+  analysis::HoldPose pose;
+  std::vector<std::int64_t> id;
+  std::vector<analysis::Vec3> x;
+  std::vector<double> mass;
+};
+HoldFrame hold_frame(const dem::Particles& p, double time, const analysis::HoldPose& pose);
+
+/// What an engine hands to the end of a hold run (finish_hold_run).
+struct HoldRunRecord {
+  std::optional<HoldFrame> before;       // at the roll's start (none: no roll phase ran)
+  std::optional<HoldFrame> at_max_roll;  // first sample at the roll's turning point (none: `after`)
+  HoldFrame after;                       // the run's end
+  const dem::Particles* final_particles = nullptr;  // written as final.h5
+  std::int64_t inserted = 0, lost = 0;
+  double spout_bottom = 0;  // loading region's bottom at the end of loading [m]
+  dem::TimeStepReport time_step;
+  nlohmann::json engine;       // the engine's description (null: our engine, no "engine" key)
+  nlohmann::json extra_files;  // merged into summary["files"]
+};
+
+/// The end of a hold run, the same for both engines: slip onset (from the monitor, searched from
+/// out.roll_start), centre of gravity before / at max roll / after, failure surface, summary.json
+/// and, with a folder, timeseries.csv, section.csv, hold_section.csv, final.h5, the snapshot
+/// series' keys, plots, and the folder's commit. Needs out.experiment, out.phases, out.series,
+/// out.roll_start and out.status filled.
+void finish_hold_run(HoldOutcome& out, const analysis::SlipMonitor& monitor, const HoldRunRecord& rec,
+                     const HoldOptions& opt, RunFolder* folder, std::unique_ptr<SnapshotSeries> series,
+                     std::chrono::steady_clock::time_point t_wall0);
 
 }  // namespace cs::experiment

@@ -1,9 +1,14 @@
 // cargoslip liggghts: the LIGGGHTS 3.8 deck writer (see deck.h).
 #include "liggghts/deck.h"
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <random>
 #include <sstream>
 
 #include "common/error.h"
@@ -42,13 +47,143 @@ std::int64_t liggghts_seed(std::uint64_t seed) {
 
 std::string phase_dump_name(const std::string& name) { return "phase_" + name + ".dump"; }
 
-namespace {
-
-std::string num(double v) {
+std::string deck_number(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.12g", v);
   return b;
 }
+
+const char* const kContactModel = "model hertz tangential history rolling_friction epsd2";
+const char* const kDumpColumns = "id x y z vx vy vz omegax omegay omegaz radius";
+
+void write_material_section(std::ostream& os, const Experiment& e) {
+  const auto& pm = e.particle_material;
+  const auto& wm = e.wall_material;
+  const double wall_mu_r = e.wall_rolling_from_particle ? pm.rolling_friction : wm.rolling_friction;
+  require(pm.restitution > 0 && pm.restitution <= 1, "materials.particle.restitution", pm.restitution,
+          "LIGGGHTS hertz needs a restitution in (0, 1]");
+  require(wm.restitution > 0 && wm.restitution <= 1, "materials.wall.restitution", wm.restitution,
+          "LIGGGHTS hertz needs a restitution in (0, 1]");
+  auto num = deck_number;
+  // Material: Table 2 / section 5.2 values from the experiment file.
+  os << "# material (particle-particle from materials.particle, particle-wall from materials.wall)\n";
+  os << "fix m1 all property/global youngsModulus peratomtype " << num(pm.youngs_modulus) << " "
+     << num(wm.youngs_modulus) << "\n";
+  os << "fix m2 all property/global poissonsRatio peratomtype " << num(pm.poisson_ratio) << " "
+     << num(wm.poisson_ratio) << "\n";
+  auto pair = [&](const char* id, const char* name, double pp, double pw) {
+    os << "fix " << id << " all property/global " << name << " peratomtypepair 2 " << num(pp) << " " << num(pw) << " "
+       << num(pw) << " " << num(pw) << "\n";
+  };
+  pair("m3", "coefficientRestitution", pm.restitution, wm.restitution);
+  pair("m4", "coefficientFriction", pm.friction, wm.friction);
+  pair("m5", "coefficientRollingFriction", pm.rolling_friction, wall_mu_r);
+  os << "pair_style gran " << kContactModel << "\npair_coeff * *\n\n";
+  os << "timestep " << num(e.numerics.dt) << "\n";
+  const double g = e.numerics.gravity.norm();
+  if (g > 0) {
+    const dem::Vec3 u = e.numerics.gravity / g;
+    os << "fix gravi all gravity " << num(g) << " vector " << num(u.x()) << " " << num(u.y()) << " " << num(u.z())
+       << "\n";
+  }
+  os << "\n";
+}
+
+void write_timed_steps(std::ostream& os, const std::string& loop_id, const std::string& phase_name,
+                       std::int64_t steps, std::int64_t check_steps, const RunEmitter& run) {
+  const std::int64_t chunks = steps / check_steps, rest = steps % check_steps;
+  if (chunks > 0) {
+    os << "variable " << loop_id << "_i loop " << chunks << "\n" << "label " << loop_id << "_loop\n";
+    run(check_steps);
+    os << "print \"CS_CHECK " << phase_name << " ${stepnow} ${nbelow}\"\n"
+       << "next " << loop_id << "_i\njump SELF " << loop_id << "_loop\n";
+  }
+  if (rest > 0) run(rest);
+}
+
+void write_at_rest_loop(std::ostream& os, const std::string& pid, const std::string& phase_name,
+                        std::int64_t max_steps, std::int64_t min_steps, std::int64_t check_steps,
+                        const experiment::AtRestRule& rule, const RunEmitter& run) {
+  const std::int64_t chunks = max_steps / check_steps, rest = max_steps % check_steps;
+  const std::int64_t min_chunks = (min_steps + check_steps - 1) / check_steps;
+  os << "variable " << pid << "_i loop " << std::max<std::int64_t>(chunks, 1) << "\n"
+     << "label " << pid << "_loop\n";
+  run(chunks > 0 ? check_steps : max_steps);
+  os << "print \"CS_CHECK " << phase_name << " ${stepnow} ${nbelow}\"\n"
+     << "if \"${" << pid << "_i} >= " << min_chunks << " && $(c_vmean) < " << deck_number(rule.mean_speed)
+     << " && $(c_vmax) < " << deck_number(rule.max_speed) << "\" then \"jump SELF " << pid << "_rest\"\n"
+     << "next " << pid << "_i\njump SELF " << pid << "_loop\n";
+  if (chunks > 0 && rest > 0) {
+    run(rest);
+    os << "print \"CS_CHECK " << phase_name << " ${stepnow} ${nbelow}\"\n";
+  }
+  os << "print \"CS_PHASE_END " << phase_name << " max_time ${stepnow}\"\n"
+     << "jump SELF " << pid << "_end\n"
+     << "label " << pid << "_rest\n"
+     << "print \"CS_PHASE_END " << phase_name << " at_rest ${stepnow}\"\n"
+     << "label " << pid << "_end\n";
+}
+
+// ---------------------------------------------------------------- reading a run back
+ScratchDir::ScratchDir() {
+  static std::atomic<int> counter{0};
+  std::random_device rd;
+  path = fs::temp_directory_path() / ("cargoslip-liggghts-" + std::to_string(::getpid()) + "-" +
+                                      std::to_string(counter++) + "-" + std::to_string(rd() % 100000));
+  fs::create_directories(path);
+}
+
+ScratchDir::~ScratchDir() {
+  std::error_code ec;
+  fs::remove_all(path, ec);
+}
+
+dem::Particles to_particles(const io::ParticleFrame& f, double density) {
+  dem::Particles p;
+  p.reserve(f.size());
+  for (std::size_t i = 0; i < f.size(); ++i)
+    p.add(f.id[i], f.x[i], f.has_velocity() ? f.v[i] : dem::Vec3::Zero(),
+          f.has_angular_velocity() ? f.omega[i] : dem::Vec3::Zero(), f.radius[i], density, 0);
+  return p;
+}
+
+experiment::PhasePoint point_of(const dem::Particles& p, double time) {
+  experiment::PhasePoint pt;
+  pt.time = time;
+  pt.particles = p.size();
+  double sum_v = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double v2 = p.v[i].squaredNorm();
+    const double I = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
+    pt.kinetic_energy += 0.5 * p.mass[i] * v2 + 0.5 * I * p.omega[i].squaredNorm();
+    const double s = std::sqrt(v2);
+    sum_v += s;
+    pt.max_speed = std::max(pt.max_speed, s);
+  }
+  pt.mean_speed = p.size() ? sum_v / double(p.size()) : 0;
+  return pt;
+}
+
+std::int64_t dump_step(const fs::path& f) {
+  // <name>.<step>.dump
+  const std::string s = f.stem().string();
+  const auto dot = s.rfind('.');
+  return std::stoll(dot == std::string::npos ? s : s.substr(dot + 1));
+}
+
+std::vector<fs::path> dumps_by_step(const fs::path& dir) {
+  std::vector<fs::path> v;
+  if (fs::is_directory(dir))
+    for (const auto& de : fs::directory_iterator(dir))
+      if (de.path().extension() == ".dump") v.push_back(de.path());
+  std::sort(v.begin(), v.end(), [](const fs::path& x, const fs::path& y) { return dump_step(x) < dump_step(y); });
+  return v;
+}
+
+namespace {
+
+std::string num(double v) { return deck_number(v); }
+const char* const kModel = kContactModel;
 
 // A LIGGGHTS identifier from a name (letters, digits, underscore).
 std::string ident(const std::string& s) {
@@ -57,8 +192,6 @@ std::string ident(const std::string& s) {
   return o;
 }
 
-const char* kModel = "model hertz tangential history rolling_friction epsd2";
-const char* kDumpColumns = "id x y z vx vy vz omegax omegay omegaz radius";
 
 // A primitive wall for an axis-aligned plane, or InputError.
 std::string primitive_plane(const dem::WallPlane& p, const std::string& where) {
@@ -94,12 +227,6 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
   d.insert_seed = liggghts_seed(e.seed);
 
   const auto& pm = e.particle_material;
-  const auto& wm = e.wall_material;
-  const double wall_mu_r = e.wall_rolling_from_particle ? pm.rolling_friction : wm.rolling_friction;
-  require(pm.restitution > 0 && pm.restitution <= 1, "materials.particle.restitution", pm.restitution,
-          "LIGGGHTS hertz needs a restitution in (0, 1]");
-  require(wm.restitution > 0 && wm.restitution <= 1, "materials.wall.restitution", wm.restitution,
-          "LIGGGHTS hertz needs a restitution in (0, 1]");
 
   std::ostringstream os;
   os << "# LIGGGHTS 3.8 input deck written by cargoslip " << version() << "\n"
@@ -116,28 +243,7 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
   const double skin = e.numerics.skin > 0 ? e.numerics.skin : 0.5 * e.particle.radius();
   os << "neighbor " << num(skin) << " bin\nneigh_modify delay 0\n\n";
 
-  // Material: Table 2 / section 5.2 values from the experiment file.
-  os << "# material (particle-particle from materials.particle, particle-wall from materials.wall)\n";
-  os << "fix m1 all property/global youngsModulus peratomtype " << num(pm.youngs_modulus) << " "
-     << num(wm.youngs_modulus) << "\n";
-  os << "fix m2 all property/global poissonsRatio peratomtype " << num(pm.poisson_ratio) << " "
-     << num(wm.poisson_ratio) << "\n";
-  auto pair = [&](const char* id, const char* name, double pp, double pw) {
-    os << "fix " << id << " all property/global " << name << " peratomtypepair 2 " << num(pp) << " " << num(pw) << " "
-       << num(pw) << " " << num(pw) << "\n";
-  };
-  pair("m3", "coefficientRestitution", pm.restitution, wm.restitution);
-  pair("m4", "coefficientFriction", pm.friction, wm.friction);
-  pair("m5", "coefficientRollingFriction", pm.rolling_friction, wall_mu_r);
-  os << "pair_style gran " << kModel << "\npair_coeff * *\n\n";
-  os << "timestep " << num(dt) << "\n";
-  const double g = e.numerics.gravity.norm();
-  if (g > 0) {
-    const dem::Vec3 u = e.numerics.gravity / g;
-    os << "fix gravi all gravity " << num(g) << " vector " << num(u.x()) << " " << num(u.y()) << " " << num(u.z())
-       << "\n";
-  }
-  os << "\n";
+  write_material_section(os, e);
 
   // Walls: per group, primitive planes and one mesh of all its polygons.
   std::map<std::string, std::vector<std::string>> group_fixes;  // group -> primitive wall fix IDs
@@ -191,7 +297,7 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
   const std::size_t n_charge = e.charge_particles();
   bool feed_used = false;
   std::int64_t steps_total = 0;  // steps written so far (for stop_after_steps: an upper bound)
-  auto chunk_run = [&](std::int64_t n) { os << "run " << n << " post no\n"; };
+  const RunEmitter chunk_run = [&](std::int64_t n) { os << "run " << n << " post no\n"; };
 
   for (std::size_t i = 0; i < e.phases.size(); ++i) {
     const PhaseSpec& ph = e.phases[i];
@@ -258,34 +364,10 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
          << "unfix ins\n";
       steps_total += max_steps + extra;
     } else if (ph.until == "at_rest") {
-      const std::int64_t chunks = max_steps / d.check_steps, rest = max_steps % d.check_steps;
-      const std::int64_t min_chunks = (min_steps + d.check_steps - 1) / d.check_steps;
-      os << "variable " << pid << "_i loop " << std::max<std::int64_t>(chunks, 1) << "\n"
-         << "label " << pid << "_loop\n";
-      chunk_run(chunks > 0 ? d.check_steps : max_steps);
-      os << "print \"CS_CHECK " << ph_name << " ${stepnow} ${nbelow}\"\n"
-         << "if \"${" << pid << "_i} >= " << min_chunks << " && $(c_vmean) < " << num(e.at_rest.mean_speed)
-         << " && $(c_vmax) < " << num(e.at_rest.max_speed) << "\" then \"jump SELF " << pid << "_rest\"\n"
-         << "next " << pid << "_i\njump SELF " << pid << "_loop\n";
-      if (chunks > 0 && rest > 0) {
-        chunk_run(rest);
-        os << "print \"CS_CHECK " << ph_name << " ${stepnow} ${nbelow}\"\n";
-      }
-      os << "print \"CS_PHASE_END " << ph_name << " max_time ${stepnow}\"\n"
-         << "jump SELF " << pid << "_end\n"
-         << "label " << pid << "_rest\n"
-         << "print \"CS_PHASE_END " << ph_name << " at_rest ${stepnow}\"\n"
-         << "label " << pid << "_end\n";
+      write_at_rest_loop(os, pid, ph_name, max_steps, min_steps, d.check_steps, e.at_rest, chunk_run);
       steps_total += max_steps;
     } else if (ph.until == "time") {
-      const std::int64_t chunks = max_steps / d.check_steps, rest = max_steps % d.check_steps;
-      if (chunks > 0) {
-        os << "variable " << pid << "_i loop " << chunks << "\n" << "label " << pid << "_loop\n";
-        chunk_run(d.check_steps);
-        os << "print \"CS_CHECK " << ph_name << " ${stepnow} ${nbelow}\"\n"
-           << "next " << pid << "_i\njump SELF " << pid << "_loop\n";
-      }
-      if (rest > 0) chunk_run(rest);
+      write_timed_steps(os, pid, ph_name, max_steps, d.check_steps, chunk_run);
       os << "print \"CS_PHASE_END " << ph_name << " time ${stepnow}\"\n";
       steps_total += max_steps;
     } else {

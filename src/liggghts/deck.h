@@ -6,14 +6,20 @@
 // written as LIGGGHTS loops (`run` in chunks, `if` on the mean/max particle speed). Markers
 // printed into the log (CS_PHASE_START/CS_CHARGE_IN/CS_CHECK/CS_PHASE_END) and one dump per
 // phase end let the run be read back. Whatever the deck cannot express is an InputError.
+// Also the pieces the hold's deck writer (hold_deck.h) and both read-backs share.
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
+#include "dem/particles.h"
 #include "dem/walls.h"
 #include "experiment/experiment.h"
+#include "experiment/sequence.h"
+#include "io/particle_frame.h"
 
 namespace cs::liggghts {
 
@@ -45,5 +51,44 @@ Deck write_deck(const experiment::Experiment& e, const std::filesystem::path& di
 
 /// The dump file holding phase `name`'s end state.
 std::string phase_dump_name(const std::string& name);
+
+// ---------------------------------------------------------------- shared deck pieces
+/// A number as the deck writes it (%.12g).
+std::string deck_number(double v);
+/// "model hertz tangential history rolling_friction epsd2"
+extern const char* const kContactModel;
+/// The columns of every particle dump the decks write.
+extern const char* const kDumpColumns;
+/// Emits one `run` of n steps into the deck (plain, or capped for stop_after_steps).
+using RunEmitter = std::function<void(std::int64_t n)>;
+/// The material fixes (types 1 particle, 2 wall), pair style, timestep and gravity.
+void write_material_section(std::ostream& os, const experiment::Experiment& e);
+/// `steps` steps in runs of check_steps, each followed by "CS_CHECK <phase> <step> ${nbelow}",
+/// then the remainder (no CS_PHASE_END). loop_id names the loop variable (<loop_id>_i).
+void write_timed_steps(std::ostream& os, const std::string& loop_id, const std::string& phase_name,
+                       std::int64_t steps, std::int64_t check_steps, const RunEmitter& run);
+/// An at_rest phase: checks every check_steps, ends by the rule (after min_steps) or at
+/// max_steps, with its CS_CHECK and CS_PHASE_END markers.
+void write_at_rest_loop(std::ostream& os, const std::string& pid, const std::string& phase_name,
+                        std::int64_t max_steps, std::int64_t min_steps, std::int64_t check_steps,
+                        const experiment::AtRestRule& rule, const RunEmitter& run);
+
+// ---------------------------------------------------------------- reading a run back
+/// A scratch folder removed when it goes out of scope (runs without an output folder).
+struct ScratchDir {
+  std::filesystem::path path;
+  ScratchDir();
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+};
+/// A dump's frame as particles of one density.
+dem::Particles to_particles(const io::ParticleFrame& f, double density);
+/// Particles, kinetic energy (translational + rotational), mean and max speed.
+experiment::PhasePoint point_of(const dem::Particles& p, double time);
+/// The step of a dump file named <name>.<step>.dump.
+std::int64_t dump_step(const std::filesystem::path& f);
+/// The .dump files of a folder, by step (none if the folder is missing).
+std::vector<std::filesystem::path> dumps_by_step(const std::filesystem::path& dir);
 
 }  // namespace cs::liggghts

@@ -2,8 +2,6 @@
 // experiment::run_rig's summary.json; "engine" says which engine and how it ran.
 #include "liggghts/rig_liggghts.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -27,60 +25,6 @@
 namespace cs::liggghts {
 namespace fs = std::filesystem;
 using namespace cs::experiment;
-
-namespace {
-
-// A scratch folder removed when it goes out of scope (runs without an output folder).
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() {
-    static std::atomic<int> counter{0};
-    std::random_device rd;
-    path = fs::temp_directory_path() /
-           ("cargoslip-liggghts-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) + "-" +
-            std::to_string(rd() % 100000));
-    fs::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
-dem::Particles to_particles(const io::ParticleFrame& f, double density) {
-  dem::Particles p;
-  p.reserve(f.size());
-  for (std::size_t i = 0; i < f.size(); ++i)
-    p.add(f.id[i], f.x[i], f.has_velocity() ? f.v[i] : dem::Vec3::Zero(),
-          f.has_angular_velocity() ? f.omega[i] : dem::Vec3::Zero(), f.radius[i], density, 0);
-  return p;
-}
-
-PhasePoint point_of(const dem::Particles& p, double time) {
-  PhasePoint pt;
-  pt.time = time;
-  pt.particles = p.size();
-  double sum_v = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double v2 = p.v[i].squaredNorm();
-    const double I = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
-    pt.kinetic_energy += 0.5 * p.mass[i] * v2 + 0.5 * I * p.omega[i].squaredNorm();
-    const double s = std::sqrt(v2);
-    sum_v += s;
-    pt.max_speed = std::max(pt.max_speed, s);
-  }
-  pt.mean_speed = p.size() ? sum_v / double(p.size()) : 0;
-  return pt;
-}
-
-std::int64_t dump_step(const fs::path& f) {
-  // snap.<step>.dump
-  const std::string s = f.stem().string();
-  const auto dot = s.rfind('.');
-  return std::stoll(dot == std::string::npos ? s : s.substr(dot + 1));
-}
-
-}  // namespace
 
 RigOutcome run_rig_liggghts(const Experiment& e0, const RigOverrides& o, const RunOptions& opt,
                             const EngineOptions& eng) {
@@ -294,11 +238,7 @@ RigOutcome run_rig_liggghts(const Experiment& e0, const RigOverrides& o, const R
                   {"liggghts_log", "liggghts/log.liggghts"}};
     if (dopt.snapshots) {
       // The snapshot dumps become the same HDF5/XDMF series as our engine's (then are removed).
-      std::vector<fs::path> snaps;
-      for (const auto& de : fs::directory_iterator(deck_dir / "snapshots"))
-        if (de.path().extension() == ".dump") snaps.push_back(de.path());
-      std::sort(snaps.begin(), snaps.end(),
-                [](const fs::path& x, const fs::path& y) { return dump_step(x) < dump_step(y); });
+      const std::vector<fs::path> snaps = dumps_by_step(deck_dir / "snapshots");
       {
         SnapshotSeries series(folder->dir());
         for (const auto& s : snaps) {

@@ -1,0 +1,289 @@
+// cargoslip liggghts: the hold's LIGGGHTS 3.8 deck writer (see hold_deck.h). Syntax checked against
+// LIGGGHTS-PUBLIC 3.8 (fix_move_mesh.cpp, mesh_mover.cpp: `rotate` turns the mesh by omega x the
+// time since the run's setup from its position then, so chunked runs add up, and unfix keeps the
+// mesh where it is and zeroes its velocity; `rotate/variable` integrates omega(step) x dt) and
+// against /usr/bin/liggghts by small decks (results/liggghts/hold/README.md).
+#include "liggghts/hold_deck.h"
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <sstream>
+
+#include "common/error.h"
+#include "common/files.h"
+#include "common/version.h"
+#include "experiment/hold_run.h"
+#include "experiment/sequence.h"
+#include "geometry/hold_walls.h"
+#include "io/stl.h"
+
+namespace cs::liggghts {
+namespace fs = std::filesystem;
+using experiment::Experiment;
+using experiment::HoldExperiment;
+using experiment::PhaseSpec;
+
+namespace {
+
+bool is_prime(std::int64_t n) {
+  if (n < 2) return false;
+  for (std::int64_t d = 2; d * d <= n; ++d)
+    if (n % d == 0) return false;
+  return true;
+}
+
+// min(a, b) and max(a, b) as LIGGGHTS 3.8 formulas (its variable parser has no two-argument
+// min/max: "Invalid special function"), from comparisons that give 1 or 0.
+std::string fmin(const std::string& a, const std::string& b) {
+  return "((" + a + ")*((" + a + ")<=(" + b + "))+(" + b + ")*((" + a + ")>(" + b + ")))";
+}
+std::string fmax(const std::string& a, const std::string& b) {
+  return "((" + a + ")*((" + a + ")>=(" + b + "))+(" + b + ")*((" + a + ")<(" + b + ")))";
+}
+
+}  // namespace
+
+HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const HoldDeckOptions& opt) {
+  const Experiment& e = h.base;
+  // The same checks as our engine's scenario (time step, walls, materials).
+  (void)experiment::build_hold_scenario(h, 1, std::make_shared<double>(std::numeric_limits<double>::infinity()));
+  require(!e.phases.empty(), "phases.sequence", "[]", "no phases");
+  require(opt.spout_update_interval > 0, "spout_update_interval", opt.spout_update_interval, "must be positive");
+  const auto num = deck_number;
+  const double dt = e.numerics.dt;
+
+  HoldDeck d;
+  d.dir = dir;
+  d.input = dir / "in.cargoslip";
+  fs::create_directories(dir);
+  if (opt.snapshots) fs::create_directories(dir / "snapshots");
+  if (opt.samples) fs::create_directories(dir / "samples");
+  d.batch_steps = experiment::steps_in(h.loading.batch_period, dt);
+  d.check_steps = experiment::steps_in(e.at_rest.check_interval, dt);
+  d.snapshot_steps = experiment::steps_in(e.snapshot_interval, dt);
+  d.sample_steps = d.check_steps;
+  d.spout_batches = std::max<std::int64_t>(1, std::llround(opt.spout_update_interval / h.loading.batch_period));
+  d.insert_seed = liggghts_seed(e.seed);
+
+  // The roll: a "time" phase holding both legs (the mesh is moved by fixes defined in it).
+  const int roll_index = e.phase_index(h.roll.phase);
+  require(roll_index >= 0, "roll.phase", h.roll.phase, "no such phase");
+  const PhaseSpec& roll_ph = e.phases[roll_index];
+  require(roll_ph.until == "time", "phases." + roll_ph.name + ".until", roll_ph.until,
+          "the LIGGGHTS deck moves the hold in a phase of fixed length: the roll phase must be until = \"time\"");
+  const std::int64_t roll_steps = experiment::steps_in(roll_ph.max_time, dt);
+  d.out_steps = experiment::steps_in(h.roll.out_time, dt);
+  d.back_steps = experiment::steps_in(h.roll.back_time, dt);
+  require(d.out_steps + d.back_steps <= roll_steps + 1, "phases." + roll_ph.name + ".max_time", roll_ph.max_time,
+          "the LIGGGHTS deck needs the roll out and back inside the roll phase (max_time >= roll.out_time + "
+          "roll.back_time = " + num(h.roll.out_time + h.roll.back_time) + " s)");
+  d.back_steps = std::min(d.back_steps, roll_steps - d.out_steps);
+  // Each leg turns exactly the amplitude over its whole steps.
+  d.rate_out = h.roll.amplitude / (double(d.out_steps) * dt);
+  d.rate_back = h.roll.amplitude / (double(d.back_steps) * dt);
+
+  // The hold's walls: one mesh. A periodic slice's walls span the periodic length exactly (their
+  // images across y tile the plane; checked: no doubled contact at the seam).
+  const dem::WallGroup walls = geometry::build_hold_walls(h.geometry, 1, e.domain.lo.y(), e.domain.hi.y());
+  require(walls.planes.empty(), "geometry", "(hold walls)", "the deck writes the hold's walls as one mesh");
+  io::write_stl(dir / "hold.stl", walls.triangles, "hold");
+  d.meshes.push_back("hold.stl");
+
+  const auto& pm = e.particle_material;
+  const auto& L = h.loading;
+  const double r = e.particle.radius();
+  std::ostringstream os;
+  os << "# LIGGGHTS 3.8 input deck written by cargoslip " << version() << "\n"
+     << "# experiment: " << e.name << " (" << e.source.string() << "), kind hold\n"
+     << "# case: " << h.describe_case()["what"].get<std::string>() << "\n"
+     << "# mu_s = " << num(pm.friction) << ", mu_r = " << num(pm.rolling_friction) << ", seed = " << e.seed
+     << " (LIGGGHTS insertion seeds: successive primes from " << d.insert_seed << ", one per spout update)\n"
+     << "# Run: mpirun -np N liggghts -in in.cargoslip\n"
+     << "# Atom type 1: particles; type 2: walls. Markers CS_* in the log are read back by cargoslip.\n\n";
+  os << "atom_style granular\natom_modify map array\nboundary f " << (h.periodic() ? "p" : "f")
+     << " f\nnewton off\ncommunicate single vel yes\nunits si\n";
+  if (h.periodic()) os << "processors * 1 *  # a thin periodic slice: no cut across y\n";
+  os << "\n";
+  os << "region domain block " << num(e.domain.lo.x()) << " " << num(e.domain.hi.x()) << " " << num(e.domain.lo.y())
+     << " " << num(e.domain.hi.y()) << " " << num(e.domain.lo.z()) << " " << num(e.domain.hi.z()) << " units box\n"
+     << "create_box 2 domain\n";
+  const double skin = e.numerics.skin > 0 ? e.numerics.skin : 0.5 * r;
+  os << "neighbor " << num(skin) << " bin\nneigh_modify delay 0\n\n";
+  write_material_section(os, e);
+
+  os << "# the hold's walls (tank top, hoppers, side shell, topside tanks" << (h.periodic() ? "" : ", bulkheads")
+     << ") as one mesh, rotated by fix move/mesh in the roll phase\n"
+     << "fix " << d.mesh_fix << " all mesh/surface file hold.stl type 2\n"
+     << "fix meshwalls all wall/gran " << kContactModel << " mesh n_meshes 1 meshes " << d.mesh_fix << "\n"
+     << "\nfix integr all nve/sphere\n\n";
+
+  // Speeds for the at-rest rule; the pile top under the source for the spout.
+  os << "variable vmag atom sqrt(vx*vx+vy*vy+vz*vz)\n"
+     << "compute vmax all reduce max v_vmag\ncompute vmean all reduce ave v_vmag\n"
+     << "variable stepnow equal step\nvariable nbelow equal 0\n";
+  os << "# pile top under the source (as our engine): the highest slow particle (speed <= 1 m/s) below the\n"
+     << "# loading region whose centre is in the source's footprint; the spout's bottom v_sb follows it\n";
+  os << "variable sb equal " << num(L.clearance) << "\n";
+  if (L.source == "stream")
+    os << "region pilecol cylinder z 0 0 " << num(L.stream_radius) << " " << num(e.domain.lo.z()) << " "
+       << num(e.domain.hi.z()) << " units box\n";
+  else
+    os << "region pilecol block " << num(-L.line_half_width) << " " << num(L.line_half_width) << " INF INF "
+       << num(e.domain.lo.z()) << " " << num(e.domain.hi.z()) << " units box\n";
+  os << "variable ztop atom (v_vmag<=1)*(z<v_sb)*(z+" << num(r) << ")\n"
+     << "compute ptop all reduce/region pilecol max v_ztop\n";
+  // c_ptop is in the thermo output, so it is current at the end of every run.
+  os << "thermo_style custom step atoms ke c_vmean c_vmax c_ptop\nthermo_modify lost ignore norm no\n"
+     << "thermo " << d.check_steps << "\n";
+  if (opt.snapshots)
+    os << "dump snap all custom " << d.snapshot_steps << " " << d.snapshot_pattern << " " << kDumpColumns << "\n";
+  if (opt.samples && opt.samples_all_phases)
+    os << "dump samp all custom " << d.sample_steps << " " << d.sample_pattern << " " << kDumpColumns << "\n";
+  os << "\n";
+
+  const bool stopping = opt.stop_after_steps >= 0;
+  const std::string S = std::to_string(opt.stop_after_steps);
+  const RunEmitter run = [&](std::int64_t n) {
+    if (!stopping) {
+      os << "run " << n << " post no\n";
+      return;
+    }
+    const std::string left = S + "-v_stepnow";
+    os << "run $(" << fmin(std::to_string(n), left) << ") post no\n"
+       << "if \"${stepnow} >= " << S << "\" then \"jump SELF cs_stop\"\n";
+  };
+
+  const std::size_t n_charge = e.charge_particles();
+  bool feed_used = false;
+  for (std::size_t i = 0; i < e.phases.size(); ++i) {
+    const PhaseSpec& ph = e.phases[i];
+    const std::string pid = "ph" + std::to_string(i);
+    const std::string& name = ph.name;
+    os << "# ---- phase " << i << " \"" << name << "\" (until " << ph.until << ")\n";
+    os << "print \"CS_PHASE_START " << name << " ${stepnow}\"\n";
+    const std::int64_t max_steps = experiment::steps_in(ph.max_time, dt);
+    const std::int64_t min_steps = std::llround(ph.min_time / dt);
+    if (static_cast<int>(i) == roll_index) {
+      if (opt.samples && !opt.samples_all_phases)
+        os << "dump samp all custom " << d.sample_steps << " " << d.sample_pattern << " " << kDumpColumns << "\n";
+      const double ax = h.geometry.roll_axis_x, az = h.geometry.roll_axis_z, A = h.roll.amplitude;
+      const std::string origin = "origin " + num(ax) + " 0 " + num(az);
+      // Positive roll = anticlockwise looking forward (+y) = right-handed about -y (starboard up).
+      if (h.roll.profile == "constant") {
+        os << "# roll out: " << num(h.roll.amplitude * 180 / dem::kPi) << " deg in " << d.out_steps
+           << " steps at " << num(d.rate_out) << " rad/s (period 2 pi / rate)\n"
+           << "fix roll_out all move/mesh mesh " << d.mesh_fix << " rotate " << origin << " axis 0 -1 0 period "
+           << num(2 * dem::kPi / d.rate_out) << "\n";
+      } else {
+        // theta(n) = A (1 - cos(pi (n - s0) / N)) / 2 after n steps: omega at step n is
+        // (theta(n) - theta(n-1)) / dt, so the sum of omega dt is theta exactly (telescoping).
+        os << "# roll out (sinusoid): theta = A (1 - cos(pi tau / T)) / 2, omega per step = its increment / dt\n"
+           << "variable roll_s0 equal ${stepnow}\n"
+           << "variable roll_wo equal " << num(0.5 * A) << "*(cos(PI*(step-1-v_roll_s0)/" << d.out_steps
+           << ")-cos(PI*(step-v_roll_s0)/" << d.out_steps << "))/" << num(dt) << "\n"
+           << "fix roll_out all move/mesh mesh " << d.mesh_fix << " rotate/variable " << origin
+           << " axis 0 -1 0 omega v_roll_wo\n";
+      }
+      write_timed_steps(os, pid + "o", name, d.out_steps, d.check_steps, run);
+      os << "unfix roll_out\n"
+         << "print \"CS_ROLL_TURN ${stepnow}\"\n"
+         << "dump rollmesh all mesh/stl 1 roll_turn*.stl " << d.mesh_fix << "\nrun 0 post no\nundump rollmesh\n";
+      if (h.roll.profile == "constant") {
+        os << "# roll back: to upright in " << d.back_steps << " steps at " << num(d.rate_back) << " rad/s\n"
+           << "fix roll_back all move/mesh mesh " << d.mesh_fix << " rotate " << origin << " axis 0 1 0 period "
+           << num(2 * dem::kPi / d.rate_back) << "\n";
+      } else {
+        os << "variable roll_s1 equal ${stepnow}\n"
+           << "variable roll_wb equal " << num(0.5 * A) << "*(cos(PI*(step-v_roll_s1)/" << d.back_steps
+           << ")-cos(PI*(step-1-v_roll_s1)/" << d.back_steps << "))/" << num(dt) << "\n"
+           << "fix roll_back all move/mesh mesh " << d.mesh_fix << " rotate/variable " << origin
+           << " axis 0 -1 0 omega v_roll_wb\n";
+      }
+      write_timed_steps(os, pid + "b", name, d.back_steps, d.check_steps, run);
+      os << "unfix roll_back\nprint \"CS_ROLL_END ${stepnow}\"\n";
+      write_timed_steps(os, pid + "r", name, roll_steps - d.out_steps - d.back_steps, d.check_steps, run);
+      if (opt.samples && !opt.samples_all_phases) os << "undump samp\n";
+      os << "print \"CS_PHASE_END " << name << " time ${stepnow}\"\n";
+    } else if (ph.until == "charge_in") {
+      require(!feed_used, "phases." + name + ".until", "charge_in",
+              "the LIGGGHTS deck has one feed: only one phase may feed the charge");
+      feed_used = true;
+      os << "fix pts all particletemplate/sphere 15485863 atom_type 1 density constant " << num(e.particle.density)
+         << " radius constant " << num(r) << "\n"
+         << "fix pdd all particledistribution/discrete 32452843 1 pts 1.0\n";
+      // Batches of one insertion period; every spout_batches batches the insertion region is
+      // re-created at the spout's new height (fix insert/rate/region has a fixed region).
+      const std::int64_t B = d.batch_steps, KB = d.spout_batches;
+      const std::int64_t total_batches = (max_steps + B - 1) / B;
+      const std::int64_t chunks = (total_batches + KB - 1) / KB;
+      os << "variable nbase equal 0\nvariable nbat equal 0\n";
+      os << "variable " << pid << "_s index";
+      std::int64_t p = d.insert_seed;
+      for (std::int64_t k = 0; k < chunks; ++k) {
+        os << " " << p;
+        for (++p; !is_prime(p); ++p) {
+        }
+      }
+      os << "\nlabel " << pid << "_loop\n"
+         << "print \"CS_SPOUT ${stepnow} ${sb}\"\n";
+      const std::string ztop = "$(v_sb+" + num(L.region_height) + ")";
+      if (L.source == "stream")
+        os << "region feed cylinder z 0 0 " << num(L.stream_radius) << " ${sb} " << ztop << " units box\n";
+      else
+        os << "region feed block " << num(-L.line_half_width) << " " << num(L.line_half_width) << " "
+           << num(e.domain.lo.y()) << " " << num(e.domain.hi.y()) << " ${sb} " << ztop << " units box\n";
+      os << "fix ins all insert/rate/region seed ${" << pid << "_s} distributiontemplate pdd verbose no"
+         << " nparticles $(" << n_charge << "-v_nbase) massrate " << num(L.mass_rate) << " insert_every " << B
+         << " overlapcheck yes all_in yes maxattempt " << std::max<std::int64_t>(1, L.max_attempts)
+         << " vel constant " << num(L.velocity.x()) << " " << num(L.velocity.y()) << " " << num(L.velocity.z())
+         << " omega constant 0 0 0 region feed ntry_mc 100000\n";
+      const std::string left = std::to_string(total_batches) + "-v_nbat";
+      os << "variable " << pid << "_kb equal $(" << fmin(std::to_string(KB), left) << ")\n"
+         << "variable " << pid << "_b loop ${" << pid << "_kb}\n"
+         << "label " << pid << "_bl\n";
+      // The k-th batch's first step inserts it: the check after it sees the charge in then.
+      run(1);
+      os << "if \"$(v_nbase+f_ins[1]) >= " << n_charge << "\" then \"jump SELF " << pid << "_charged\"\n";
+      if (B > 1) run(B - 1);
+      os << "next " << pid << "_b\njump SELF " << pid << "_bl\n"
+         << "variable nbase equal $(v_nbase+f_ins[1])\n"
+         << "variable nbat equal $(v_nbat+v_" << pid << "_kb)\n"
+         << "unfix ins\nregion feed delete\n";
+      // Our engine's rule: sb = max(sb, min(pile top + clearance, hatch - region height)).
+      const std::string highest = num(h.geometry.hatch_z - L.region_height);
+      os << "variable sb equal $(" << fmax("v_sb", fmin("c_ptop+" + num(L.clearance), highest)) << ")\n"
+         << "next " << pid << "_s\njump SELF " << pid << "_loop\n"
+         << "print \"CS_PHASE_END " << name << " max_time ${stepnow}\"\n"
+         << "jump SELF " << pid << "_end\n"
+         << "label " << pid << "_charged\n"
+         << "variable nbase equal $(v_nbase+f_ins[1])\n"
+         << "unfix ins\nregion feed delete\n"
+         << "print \"CS_CHARGE_IN " << name << " ${stepnow}\"\n";
+      const std::int64_t extra = std::llround(ph.extra_time / dt);
+      if (extra > 0) run(extra);
+      os << "print \"CS_PHASE_END " << name << " charge_in ${stepnow}\"\n"
+         << "label " << pid << "_end\n"
+         << "print \"CS_INSERTED ${nbase}\"\n";
+    } else if (ph.until == "at_rest") {
+      write_at_rest_loop(os, pid, name, max_steps, min_steps, d.check_steps, e.at_rest, run);
+    } else if (ph.until == "time") {
+      write_timed_steps(os, pid, name, max_steps, d.check_steps, run);
+      os << "print \"CS_PHASE_END " << name << " time ${stepnow}\"\n";
+    } else {
+      throw InputError("phases." + name + ".until = \"" + ph.until + "\": no LIGGGHTS form for this rule");
+    }
+    const std::string dump = phase_dump_name(name);
+    d.phase_dumps.push_back(dump);
+    os << "dump " << pid << "_state all custom 1 " << dump << " " << kDumpColumns << "\n"
+       << "run 0 post no\n"
+       << "undump " << pid << "_state\n\n";
+  }
+  if (stopping) os << "label cs_stop\n";
+  os << "print \"CS_DONE ${stepnow}\"\n";
+  d.text = os.str();
+  write_file_atomic(d.input, d.text);
+  return d;
+}
+
+}  // namespace cs::liggghts
