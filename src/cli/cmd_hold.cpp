@@ -1,17 +1,21 @@
 // cargoslip CLI: `cargoslip hold EXPERIMENT [--material FILE] [--mu-s A --mu-r B] ...` loads, settles
-// and rolls the hold (experiment/hold_run.h) and writes a run folder; `--dry-run` prints the projected
-// cost (experiment/hold_cost.h) instead. The theory values shown beside the DEM result come from
-// src/theory for the paper's section 5.1 inputs.
+// and rolls the hold (experiment/hold_run.h; `--engine liggghts [--np N]`: on LIGGGHTS,
+// liggghts/hold_liggghts.h) and writes a run folder; `--dry-run` prints the projected cost
+// (experiment/hold_cost.h) instead, with the cluster cost of the LIGGGHTS route. The theory values
+// shown beside the DEM result come from src/theory for the paper's section 5.1 inputs.
 #include <cstdio>
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "cli/command.h"
 #include "common/error.h"
 #include "experiment/hold_cost.h"
 #include "experiment/hold_experiment.h"
 #include "experiment/hold_run.h"
+#include "liggghts/hold_liggghts.h"
 #include "theory/paper_table3.h"
 
 namespace {
@@ -23,7 +27,55 @@ struct HoldArgs {
   int threads = -1;
   double throughput = 0;
   bool dry_run = false, json = false, no_snapshots = false, no_plots = false, quiet = false;
+  std::string engine = "cargoslip";  // or "liggghts"
+  int np = 1;                        // MPI ranks with --engine liggghts
+  std::string samples = "all";       // --engine liggghts: time-series dumps in "all" phases or the "roll" only
+  double liggghts_rate = 0;          // dry run: LIGGGHTS particle-steps/s per core (0: the measured figure)
 };
+
+// LIGGGHTS 3.8 throughput per core on this machine (results/benchmarks.md, issue 2: 1 rank on the
+// settled 3,183-sphere bed, particle-steps per CPU-second; 4.84e6 and 5.17e6 in earlier sittings).
+constexpr double kLiggghtsRatePerCore = 4.75e6;
+// Parallel efficiency assumed (not measured here: this machine has 2 cores) for the projection.
+const std::vector<std::pair<int, double>> kClusterRanks = {{64, 0.7}, {256, 0.5}};
+
+// The cluster cost of running the experiment on LIGGGHTS: core-hours at the per-core rate, wall
+// hours on 64 and 256 ranks at the assumed efficiencies, and the dump volume of the deck.
+nlohmann::json liggghts_cost(const cs::experiment::HoldExperiment& x, const cs::experiment::HoldCost& c,
+                             double rate) {
+  const double core_hours = c.particle_steps / rate / 3600;
+  nlohmann::json wall = nlohmann::json::object(), eff = nlohmann::json::object();
+  for (const auto& [n, e] : kClusterRanks) {
+    wall[std::to_string(n)] = core_hours / (n * e);
+    eff[std::to_string(n)] = e;
+  }
+  // Dumps: 11 columns of about 14 characters = ~160 bytes per particle and frame; samples every
+  // at_rest.check_interval (all phases, or the roll phase only), snapshots every snapshot_interval.
+  const auto& e = x.base;
+  double total_time = 0, roll_time = 0;
+  for (const auto& ph : e.phases) {
+    total_time += ph.max_time;
+    if (ph.name == x.roll.phase) roll_time = ph.max_time;
+  }
+  const double frame_bytes = 160.0 * static_cast<double>(c.particles);
+  return {{"core_hours", core_hours},
+          {"rate_particle_steps_per_s_per_core", rate},
+          {"rate_source", rate == kLiggghtsRatePerCore
+                              ? "results/benchmarks.md: LIGGGHTS 3.8 on 1 rank of this machine, settled 3,183-sphere "
+                                "bed, 4.75e6 particle-steps per CPU-second (4.84e6, 5.17e6 in earlier sittings)"
+                              : "given by --liggghts-rate"},
+          {"particle_steps", c.particle_steps},
+          {"wall_hours_by_ranks", wall},
+          {"parallel_efficiency_assumed", eff},
+          {"efficiency_note",
+           "assumed, not measured (a 2-core machine here): strong scaling of LIGGGHTS at >= 12,000 particles per "
+           "rank; the loading phase concentrates particles under the stream, so a static decomposition is "
+           "imbalanced then (worse than assumed while the pile is small)"},
+          {"sample_dump_bytes_all_phases", frame_bytes * total_time / e.at_rest.check_interval},
+          {"sample_dump_bytes_roll_only", frame_bytes * roll_time / e.at_rest.check_interval},
+          {"snapshot_dump_bytes", frame_bytes * total_time / e.snapshot_interval},
+          {"dump_note", "about 160 bytes per particle and frame (11 text columns); use --samples roll on a cluster"}};
+}
 
 // Flow-property static roll and slope-stability max static roll for the paper's inputs.
 nlohmann::json theory_values() {
@@ -73,6 +125,12 @@ void run(const HoldArgs& a) {
     const HoldCost c = estimate_hold_cost(x, bench);
     nlohmann::json j = c.to_json();
     j["case"] = x.describe_case();
+    cs::require(a.liggghts_rate >= 0, "--liggghts-rate", a.liggghts_rate, "must be >= 0 (0: the measured figure)");
+    const nlohmann::json lc = liggghts_cost(x, c, a.liggghts_rate > 0 ? a.liggghts_rate : kLiggghtsRatePerCore);
+    j["liggghts_core_hours"] = lc["core_hours"];
+    j["liggghts_wall_hours_64_ranks"] = lc["wall_hours_by_ranks"]["64"];
+    j["liggghts_wall_hours_256_ranks"] = lc["wall_hours_by_ranks"]["256"];
+    j["liggghts_cost"] = lc;
     if (a.json) {
       std::cout << j.dump(2) << std::endl;
       return;
@@ -85,6 +143,16 @@ void run(const HoldArgs& a) {
     std::printf("  particle-steps: %.4g over the sequence\n", c.particle_steps);
     std::printf("  throughput: %.4g particle-steps/s (%s)\n", bench.particle_steps_per_s, bench.source.c_str());
     std::printf("  hours here: %.3g\n", c.hours_here);
+    std::printf("  on LIGGGHTS (cluster): %.4g core-hours at %.3g particle-steps/s per core (%s)\n",
+                lc["core_hours"].get<double>(), lc["rate_particle_steps_per_s_per_core"].get<double>(),
+                lc["rate_source"].get<std::string>().c_str());
+    for (const auto& [n, eff] : kClusterRanks)
+      std::printf("    %d ranks: %.3g wall hours at an assumed parallel efficiency of %.0f %%\n", n,
+                  lc["wall_hours_by_ranks"][std::to_string(n)].get<double>(), eff * 100);
+    std::printf("    dumps: %.3g GB of samples in all phases, %.3g GB in the roll only (--samples roll), %.3g GB of "
+                "snapshots\n",
+                lc["sample_dump_bytes_all_phases"].get<double>() / 1e9,
+                lc["sample_dump_bytes_roll_only"].get<double>() / 1e9, lc["snapshot_dump_bytes"].get<double>() / 1e9);
     return;
   }
 
@@ -100,10 +168,16 @@ void run(const HoldArgs& a) {
     const HoldExperiment x = with_overrides(e, o);
     std::ostringstream os;
     os << "runs/" << x.base.name << "-mus" << x.base.particle_material.friction << "-mur"
-       << x.base.particle_material.rolling_friction << "-seed" << x.base.seed;
+       << x.base.particle_material.rolling_friction << "-seed" << x.base.seed
+       << (a.engine == "liggghts" ? "-liggghts" : "");
     opt.out_dir = os.str();
   }
-  HoldOutcome r = run_hold(e, o, opt);
+  cs::require(a.engine == "cargoslip" || a.engine == "liggghts", "--engine", a.engine, "known: cargoslip, liggghts");
+  cs::require(a.samples == "all" || a.samples == "roll", "--samples", a.samples, "known: all, roll");
+  cs::liggghts::HoldDeckOptions deck;
+  deck.samples_all_phases = a.samples == "all";
+  HoldOutcome r = a.engine == "liggghts" ? cs::liggghts::run_hold_liggghts(e, o, opt, {a.np, true}, deck)
+                                         : run_hold(e, o, opt);
   if (a.json) {
     std::cout << r.summary.dump(2) << std::endl;
     return;
@@ -137,6 +211,12 @@ CS_REGISTER_COMMAND(35, [](CLI::App& app) {
   sub->add_flag("--dry-run", a->dry_run, "Print particles, memory, particle-steps and hours here; run nothing");
   sub->add_option("--throughput", a->throughput,
                   "Dry run: particle-steps/s to project with (default: measure a short bench in-process)");
+  sub->add_option("--engine", a->engine, "cargoslip (our engine) or liggghts (LIGGGHTS 3.8 via mpirun)");
+  sub->add_option("--np", a->np, "MPI ranks of LIGGGHTS (with --engine liggghts)");
+  sub->add_option("--samples", a->samples,
+                  "With --engine liggghts: time-series dumps in all phases (all, default) or the roll phase only (roll)");
+  sub->add_option("--liggghts-rate", a->liggghts_rate,
+                  "Dry run: LIGGGHTS particle-steps/s per core for the cluster cost (default: the measured 4.75e6)");
   sub->add_flag("--no-snapshots", a->no_snapshots, "Write no HDF5/XDMF snapshot series");
   sub->add_flag("--no-plots", a->no_plots, "Do not run scripts/plot_hold.py");
   sub->add_flag("--quiet", a->quiet, "No progress lines on stderr");

@@ -1,0 +1,226 @@
+// cargoslip liggghts: the hold on LIGGGHTS (see hold_liggghts.h). The analysis and the run folder are
+// our engine's (experiment::finish_hold_run); this file only turns LIGGGHTS' log and dumps into its
+// inputs: phase records, the sampled time series with the slip monitor fed, the frames at the
+// roll's start, its turning point and the run's end.
+#include "liggghts/hold_liggghts.h"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "analysis/centre_of_gravity.h"
+#include "common/error.h"
+#include "common/files.h"
+#include "common/progress.h"
+#include "common/version.h"
+#include "experiment/run_files.h"
+#include "io/liggghts_dump.h"
+#include "liggghts/deck.h"
+#include "liggghts/run_log.h"
+#include "liggghts/tools.h"
+
+namespace cs::liggghts {
+namespace fs = std::filesystem;
+using namespace cs::experiment;
+
+namespace {
+
+// "CS_<tag> <step> [value]" lines of the log (the run log reader keeps the rig's markers only).
+std::vector<std::pair<std::int64_t, double>> markers(const std::string& log, const std::string& tag) {
+  std::vector<std::pair<std::int64_t, double>> v;
+  std::istringstream in(log);
+  for (std::string l; std::getline(in, l);) {
+    if (l.rfind(tag + " ", 0) != 0) continue;
+    std::istringstream ls(l.substr(tag.size()));
+    std::int64_t s = 0;
+    double x = std::numeric_limits<double>::quiet_NaN();
+    if (ls >> s) {
+      ls >> x;
+      v.emplace_back(s, x);
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+HoldOutcome run_hold_liggghts(const HoldExperiment& e0, const RigOverrides& o, const HoldOptions& opt,
+                              const EngineOptions& eng, const HoldDeckOptions& deck_opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  require(eng.np >= 1, "np", eng.np, "must be >= 1");
+  require(deck_opt.stop_after_steps < 0, "stop_after_steps", deck_opt.stop_after_steps,
+          "a hold run reads its phases back: run the whole deck");
+  HoldOutcome out;
+  out.experiment = with_overrides(e0, o);
+  const HoldExperiment& h = out.experiment;
+  const Experiment& e = h.base;
+  const Tools tools = find_tools();
+  Progress progress(!opt.quiet);
+
+  std::optional<RunFolder> folder;
+  std::optional<ScratchDir> scratch;
+  fs::path deck_dir;
+  if (opt.out_dir) {
+    folder.emplace(*opt.out_dir);
+    deck_dir = folder->dir() / "liggghts";
+  } else {
+    scratch.emplace();
+    deck_dir = scratch->path;
+  }
+  if (folder) {
+    std::ostringstream hdr;
+    hdr << "experiment as run by cargoslip " << version() << " on LIGGGHTS (from " << e0.base.source.string()
+        << ")\nmaterial: mu_s = " << e.particle_material.friction
+        << ", mu_r = " << e.particle_material.rolling_friction << ", seed = " << e.seed;
+    write_file_atomic(folder->dir() / "experiment.toml", to_toml(e, hdr.str()));
+  }
+  HoldDeckOptions dopt = deck_opt;
+  dopt.snapshots = deck_opt.snapshots && folder && opt.snapshots;
+  dopt.samples = true;
+  const HoldDeck deck = write_hold_deck(h, deck_dir, dopt);
+  const double dt = e.numerics.dt;
+  const Scenario sc = build_hold_scenario(h, 1, std::make_shared<double>(std::numeric_limits<double>::infinity()));
+
+  progress.event("[liggghts] mpirun -np " + std::to_string(eng.np) + " liggghts -in " + deck.input.string());
+  const fs::path log_file = deck_dir / "log.liggghts", out_file = deck_dir / "liggghts.out";
+  const ProcessResult pr = run_liggghts(tools, eng.np, deck.input, log_file, out_file);
+  RunLog lg;
+  std::string log_text;
+  if (fs::exists(log_file)) {
+    log_text = read_file(log_file, "LIGGGHTS log");
+    lg = parse_run_log_text(log_text);
+  }
+  if (pr.exit_code != 0 || !lg.done) {
+    std::string kept;
+    if (folder) {  // keep the deck and log for a look
+      fs::path failed = folder->final_path();
+      failed += ".liggghts-failed";
+      std::error_code ec;
+      fs::remove_all(failed, ec);
+      fs::rename(deck_dir, failed, ec);
+      if (!ec) kept = " (deck and log kept in " + failed.string() + ")";
+    }
+    throw std::runtime_error("liggghts: the hold run failed (exit status " + std::to_string(pr.exit_code) +
+                             "): " + (!lg.error.empty() ? lg.error : pr.output_tail) + kept);
+  }
+  progress.event("[liggghts] done: " + std::to_string(lg.particle_steps) + " particle-steps in " +
+                 std::to_string(lg.loop_seconds) + " s loop time");
+  require(lg.phases.size() == e.phases.size(), "liggghts log", log_file.string(),
+          "has " + std::to_string(lg.phases.size()) + " phases, the experiment " + std::to_string(e.phases.size()));
+
+  // The hold's motion as the deck made it: each leg is whole steps (deck.out_steps, back_steps).
+  HoldExperiment motion = h;
+  motion.roll.out_time = double(deck.out_steps) * dt;
+  motion.roll.back_time = double(deck.back_steps) * dt;
+  const int roll_index = e.phase_index(h.roll.phase);
+  const std::int64_t roll_step = lg.phases.at(roll_index).start_step;
+  out.roll_start = double(roll_step) * dt;
+  out.roll_end = double(lg.phases.at(roll_index).end_step) * dt;
+  auto pose_at_step = [&](std::int64_t s) { return hold_pose(motion, double(s - roll_step) * dt); };
+  const double density = e.particle.density;
+  auto read_dump = [&](const fs::path& f) {
+    const io::DumpFrame fr = io::read_liggghts_dump(f, -1, dt);
+    return std::make_pair(to_particles(fr.frame, density), fr.timestep);
+  };
+
+  // Phases: the log's markers and each phase's end dump.
+  HoldRunRecord rec;
+  PhasePoint prev;  // the empty hold at t = 0
+  dem::Particles final_particles;
+  std::int64_t final_step = 0;
+  for (std::size_t i = 0; i < e.phases.size(); ++i) {
+    const PhaseSpec& ph = e.phases[i];
+    const LogPhase& lp = lg.phases[i];
+    auto [p, step] = read_dump(deck_dir / deck.phase_dumps.at(i));
+    PhaseRecord r;
+    r.name = ph.name;
+    r.until = ph.until;
+    r.end_reason = lp.end_reason;
+    r.start = prev;
+    r.end = point_of(p, double(step) * dt);
+    r.steps = lp.end_step - lp.start_step;
+    r.particle_steps = lp.particle_steps;
+    r.wall_seconds = lp.loop_seconds;
+    if (ph.until == "charge_in") {
+      if (lp.charge_in_step >= 0) r.charge_in_time = double(lp.charge_in_step) * dt;
+      if (lp.end_reason != "charge_in") out.status = "loading_incomplete";
+    }
+    if (static_cast<int>(i) + 1 == roll_index) rec.before = hold_frame(p, double(step) * dt, pose_at_step(step));
+    out.phases.push_back(r);
+    prev = r.end;
+    final_particles = std::move(p);
+    final_step = step;
+  }
+  if (roll_index == 0) rec.before = hold_frame(dem::Particles{}, out.roll_start, pose_at_step(roll_step));
+
+  // The time series from the sample dumps, the slip monitor fed as our engine feeds it.
+  const auto spouts = markers(log_text, "CS_SPOUT");
+  analysis::SlipMonitor monitor(hold_slip_rule(h));
+  for (const fs::path& f : dumps_by_step(deck_dir / "samples")) {
+    auto [p, step] = read_dump(f);
+    if (p.size() == 0) continue;  // the empty hold at step 0
+    const double t = double(step) * dt;
+    const analysis::HoldPose pose = pose_at_step(step);
+    HoldSample r;
+    r.time = t;
+    r.angle = pose.angle;
+    r.rate = pose.rate;
+    for (std::size_t i = 0; i < lg.phases.size(); ++i)
+      if (step > lg.phases[i].start_step || i == 0) r.phase = e.phases[i].name;
+    r.particles = p.size();
+    r.kinetic_energy = point_of(p, t).kinetic_energy;
+    r.slipped_mass = monitor.add(t, p.x, p.v, p.mass, pose);
+    r.slipped_mass_half = monitor.mass(0).back();
+    r.slipped_mass_double = monitor.mass(2).back();
+    r.cog_hold = analysis::centre_of_gravity_in_hold(p.x, p.mass, pose);
+    r.spout_bottom = h.loading.clearance;
+    for (const auto& [s, z] : spouts)
+      if (s <= step) r.spout_bottom = z;
+    out.series.push_back(r);
+    if (!rec.at_max_roll && step >= roll_step + deck.out_steps) rec.at_max_roll = hold_frame(p, t, pose);
+  }
+
+  rec.after = hold_frame(final_particles, double(final_step) * dt, pose_at_step(final_step));
+  rec.inserted = lg.inserted >= 0 ? lg.inserted : 0;
+  rec.lost = rec.inserted - static_cast<std::int64_t>(final_particles.size());
+  rec.spout_bottom = spouts.empty() ? h.loading.clearance : spouts.back().second;
+  rec.time_step = sc.time_step;
+  rec.final_particles = &final_particles;
+  rec.engine = {{"name", "liggghts"},
+                {"version", lg.version},
+                {"np", eng.np},
+                {"command", "mpirun -np " + std::to_string(eng.np) + " liggghts -in in.cargoslip"},
+                {"insert_seed", deck.insert_seed},
+                {"loop_seconds", lg.loop_seconds},
+                {"particle_steps_note", "sum over LIGGGHTS runs of steps x atoms at each run's end"},
+                {"roll_legs_steps", {deck.out_steps, deck.back_steps}},
+                {"roll_rates_rad_s", {deck.rate_out, deck.rate_back}},
+                {"spout_update_every_batches", deck.spout_batches},
+                {"time_series", std::string("sample dumps every ") + std::to_string(deck.sample_steps) + " steps" +
+                                    (dopt.samples_all_phases ? "" : " (roll phase only)")}};
+
+  std::unique_ptr<SnapshotSeries> series;
+  if (folder) {
+    if (dopt.snapshots) {
+      // The snapshot dumps become the same HDF5/XDMF series as our engine's.
+      series = std::make_unique<SnapshotSeries>(folder->dir());
+      for (const fs::path& f : dumps_by_step(deck_dir / "snapshots")) {
+        auto [p, step] = read_dump(f);
+        if (p.size() > 0) series->write(p, double(step) * dt);
+      }
+    }
+    std::error_code ec;
+    fs::remove_all(deck_dir / "snapshots", ec);
+    fs::remove_all(deck_dir / "samples", ec);
+    if (eng.keep_deck)
+      rec.extra_files = {{"liggghts_deck", "liggghts/in.cargoslip"}, {"liggghts_log", "liggghts/log.liggghts"}};
+    else
+      fs::remove_all(deck_dir, ec);
+  }
+  finish_hold_run(out, monitor, rec, opt, folder ? &*folder : nullptr, std::move(series), t0);
+  return out;
+}
+
+}  // namespace cs::liggghts
