@@ -49,7 +49,7 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
   // The same checks as our engine's scenario (time step, walls, materials).
   (void)experiment::build_hold_scenario(h, 1, std::make_shared<double>(std::numeric_limits<double>::infinity()));
   require(!e.phases.empty(), "phases.sequence", "[]", "no phases");
-  require(opt.spout_update_interval > 0, "spout_update_interval", opt.spout_update_interval, "must be positive");
+  require(opt.chunk_interval > 0, "chunk_interval", opt.chunk_interval, "must be positive");
   const auto num = deck_number;
   const double dt = e.numerics.dt;
 
@@ -63,7 +63,8 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
   d.check_steps = experiment::steps_in(e.at_rest.check_interval, dt);
   d.snapshot_steps = experiment::steps_in(e.snapshot_interval, dt);
   d.sample_steps = d.check_steps;
-  d.spout_batches = std::max<std::int64_t>(1, std::llround(opt.spout_update_interval / h.loading.batch_period));
+  d.spout_batches = std::max<std::int64_t>(1, std::llround(opt.chunk_interval / h.loading.batch_period));
+  d.chunk_steps = std::max(d.check_steps, experiment::steps_in(opt.chunk_interval, dt));
   d.insert_seed = liggghts_seed(e.seed);
 
   // The roll: a "time" phase holding both legs (the mesh is moved by fixes defined in it).
@@ -144,14 +145,20 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
 
   const bool stopping = opt.stop_after_steps >= 0;
   const std::string S = std::to_string(opt.stop_after_steps);
-  const RunEmitter run = [&](std::int64_t n) {
+  // A run of `expr` steps (a formula), capped at stop_after_steps when that is set.
+  const auto run_expr = [&](const std::string& expr) {
     if (!stopping) {
-      os << "run " << n << " post no\n";
+      os << "run $(" << expr << ") post no\n";
       return;
     }
-    const std::string left = S + "-v_stepnow";
-    os << "run $(" << fmin(std::to_string(n), left) << ") post no\n"
+    os << "run $(" << fmin(expr, S + "-v_stepnow") << ") post no\n"
        << "if \"${stepnow} >= " << S << "\" then \"jump SELF cs_stop\"\n";
+  };
+  const RunEmitter run = [&](std::int64_t n) {
+    if (!stopping)
+      os << "run " << n << " post no\n";
+    else
+      run_expr(std::to_string(n));
   };
 
   const std::size_t n_charge = e.charge_particles();
@@ -185,7 +192,7 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
            << "fix roll_out all move/mesh mesh " << d.mesh_fix << " rotate/variable " << origin
            << " axis 0 -1 0 omega v_roll_wo\n";
       }
-      write_timed_steps(os, pid + "o", name, d.out_steps, d.check_steps, run);
+      write_timed_steps(os, pid + "o", name, d.out_steps, d.chunk_steps, run);
       os << "unfix roll_out\n"
          << "print \"CS_ROLL_TURN ${stepnow}\"\n"
          << "dump rollmesh all mesh/stl 1 roll_turn*.stl " << d.mesh_fix << "\nrun 0 post no\nundump rollmesh\n";
@@ -200,9 +207,10 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
            << "fix roll_back all move/mesh mesh " << d.mesh_fix << " rotate/variable " << origin
            << " axis 0 -1 0 omega v_roll_wb\n";
       }
-      write_timed_steps(os, pid + "b", name, d.back_steps, d.check_steps, run);
-      os << "unfix roll_back\nprint \"CS_ROLL_END ${stepnow}\"\n";
-      write_timed_steps(os, pid + "r", name, roll_steps - d.out_steps - d.back_steps, d.check_steps, run);
+      write_timed_steps(os, pid + "b", name, d.back_steps, d.chunk_steps, run);
+      os << "unfix roll_back\nprint \"CS_ROLL_END ${stepnow}\"\n"
+         << "dump rollmesh all mesh/stl 1 roll_end*.stl " << d.mesh_fix << "\nrun 0 post no\nundump rollmesh\n";
+      write_timed_steps(os, pid + "r", name, roll_steps - d.out_steps - d.back_steps, d.chunk_steps, run);
       if (opt.samples && !opt.samples_all_phases) os << "undump samp\n";
       os << "print \"CS_PHASE_END " << name << " time ${stepnow}\"\n";
     } else if (ph.until == "charge_in") {
@@ -239,14 +247,25 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
          << " vel constant " << num(L.velocity.x()) << " " << num(L.velocity.y()) << " " << num(L.velocity.z())
          << " omega constant 0 0 0 region feed ntry_mc 100000\n";
       const std::string left = std::to_string(total_batches) + "-v_nbat";
-      os << "variable " << pid << "_kb equal $(" << fmin(std::to_string(KB), left) << ")\n"
+      os << "variable " << pid << "_kb equal $(" << fmin(std::to_string(KB), left) << ")\n";
+      // A chunk that cannot complete the charge (more left than its batches can insert at most:
+      // LIGGGHTS rounds the batch's mean count up or down at random) runs as one `run`; otherwise
+      // batch by batch, checked after each batch's first step (which inserts it), so the charge
+      // is in at the step it went in, as on our engine.
+      const double per_batch = L.mass_rate * double(B) * dt / e.particle.mass();
+      const std::int64_t most_per_batch = static_cast<std::int64_t>(std::floor(per_batch)) + 1;
+      os << "if \"$(" << n_charge << "-v_nbase) <= $(v_" << pid << "_kb*" << most_per_batch
+         << ")\" then \"jump SELF " << pid << "_batches\"\n";
+      run_expr("v_" + pid + "_kb*" + std::to_string(B));
+      os << "jump SELF " << pid << "_chunkend\n"
+         << "label " << pid << "_batches\n"
          << "variable " << pid << "_b loop ${" << pid << "_kb}\n"
          << "label " << pid << "_bl\n";
-      // The k-th batch's first step inserts it: the check after it sees the charge in then.
       run(1);
       os << "if \"$(v_nbase+f_ins[1]) >= " << n_charge << "\" then \"jump SELF " << pid << "_charged\"\n";
       if (B > 1) run(B - 1);
       os << "next " << pid << "_b\njump SELF " << pid << "_bl\n"
+         << "label " << pid << "_chunkend\n"
          << "variable nbase equal $(v_nbase+f_ins[1])\n"
          << "variable nbat equal $(v_nbat+v_" << pid << "_kb)\n"
          << "unfix ins\nregion feed delete\n";
@@ -268,7 +287,7 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
     } else if (ph.until == "at_rest") {
       write_at_rest_loop(os, pid, name, max_steps, min_steps, d.check_steps, e.at_rest, run);
     } else if (ph.until == "time") {
-      write_timed_steps(os, pid, name, max_steps, d.check_steps, run);
+      write_timed_steps(os, pid, name, max_steps, d.chunk_steps, run);
       os << "print \"CS_PHASE_END " << name << " time ${stepnow}\"\n";
     } else {
       throw InputError("phases." + name + ".until = \"" + ph.until + "\": no LIGGGHTS form for this rule");

@@ -18,13 +18,17 @@ struct HoldDeckOptions {
   bool snapshots = true;            // a dump every output.snapshot_interval (snapshots/snap.*.dump)
   bool samples = true;              // time-series dumps every at_rest.check_interval (samples/sample.*.dump)
   bool samples_all_phases = true;   // false: samples in the roll phase only (full-size runs)
-  double spout_update_interval = 0.5;  // [s] loading: the region follows the pile this often (whole batches)
+  // [s] loading: the insertion region follows the pile this often (whole batches); "time" phases
+  // run in `run` chunks this long (each LIGGGHTS run has a setup: ~1.5 s on one core for the full
+  // hold's domain, so runs are few and long).
+  double chunk_interval = 0.5;
   std::int64_t stop_after_steps = -1;  // >= 0: the deck ends after this many steps (acceptance checks)
 };
 
 struct HoldDeck : Deck {
   std::int64_t sample_steps = 0;        // steps between time-series samples
   std::int64_t spout_batches = 0;       // insertion batches between spout updates
+  std::int64_t chunk_steps = 0;         // steps per run in "time" phases (>= check_steps)
   std::int64_t out_steps = 0, back_steps = 0;  // the roll's legs, in steps
   double rate_out = 0, rate_back = 0;   // constant profile: the legs' angular speeds [rad/s]
   std::string sample_pattern = "samples/sample.*.dump";

@@ -85,6 +85,13 @@ TEST(HoldDeck, FullHoldMeshRollAndSpout) {
   EXPECT_EQ(d.spout_batches, 10);
   EXPECT_TRUE(has(t, "region feed cylinder z 0 0 0.6 ${sb} $(v_sb+1) units box\n"));
   EXPECT_TRUE(has(t, "nparticles $(3183099-v_nbase) massrate 4444.444444 insert_every 1000 overlapcheck yes"));
+  // A chunk runs whole unless it could complete the charge (at most 708 per batch: 707.4 on average).
+  EXPECT_TRUE(has(t, "if \"$(3183099-v_nbase) <= $(v_ph0_kb*708)\" then \"jump SELF ph0_batches\"\n"));
+  EXPECT_TRUE(has(t, "run $(v_ph0_kb*1000) post no\n"));
+  // "time" phases run in chunks of 0.5 s (10000 steps): settle 5 s, each roll leg 5 s.
+  EXPECT_EQ(d.chunk_steps, 10000);
+  EXPECT_TRUE(has(t, "variable ph1_i loop 10\n"));
+  EXPECT_TRUE(has(t, "variable ph2o_i loop 10\n"));
   EXPECT_TRUE(has(t, "region pilecol cylinder z 0 0 0.6 "));
   EXPECT_TRUE(has(t, "compute ptop all reduce/region pilecol max v_ztop\n"));
   EXPECT_TRUE(has(t, "variable sb equal 2\n"));  // clearance above the tank top at the start
@@ -151,16 +158,16 @@ TEST(HoldDeck, WhatLiggghtsCannotExpressIsAnInputError) {
   fs::remove_all(dir);
 }
 
-// Acceptance (issue 8, item 4): LIGGGHTS accepts hold-full's deck. Its first 2,100 steps: two
-// insertion batches (about 700 particles each) with the spout updated after each (the update
-// interval shortened to one batch so the loop's re-creation of the region and fix runs too).
+// Acceptance (issue 8, item 4): LIGGGHTS accepts hold-full's deck. Its first 2,100 steps: three
+// insertion batches (about 707 particles each) with the spout updated after each (the update
+// interval shortened to one batch so that the loop's re-creation of the region and fix runs too).
 TEST(HoldDeck, LiggghtsAcceptsTheFullHoldDeck) {
   if (!have_liggghts()) GTEST_SKIP() << "liggghts or mpirun not on PATH";
   const auto h = hold("hold-full");
   const auto dir = scratch("full-run");
   liggghts::HoldDeckOptions opt;
   opt.stop_after_steps = 2100;
-  opt.spout_update_interval = h.loading.batch_period;
+  opt.chunk_interval = h.loading.batch_period;
   const auto d = liggghts::write_hold_deck(h, dir, opt);
   const auto tools = liggghts::find_tools();
   const auto pr = liggghts::run_liggghts(tools, 1, d.input, dir / "log.liggghts", dir / "liggghts.out");
@@ -172,8 +179,7 @@ TEST(HoldDeck, LiggghtsAcceptsTheFullHoldDeck) {
   // Three batches went in (steps 1, 1001, 2001): 3 x 4444.44 kg/s x 0.05 s / 0.3142 kg = 2122 +- 3.
   const long atoms = last_atoms(log);
   EXPECT_NEAR(atoms, 2122, 6) << pr.output_tail;
-  // The spout loop ran: three region positions printed, the spout still at its lowest (the
-  // pile of 2,000 spheres under the stream is below 2 m - clearance).
+  // The spout loop ran: three region positions printed (one per chunk of one batch).
   int spouts = 0;
   std::istringstream in(log);
   for (std::string l; std::getline(in, l);)

@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 
 #include "common/files.h"
@@ -75,14 +77,19 @@ TEST(HoldLiggghts, TinyHoldEndToEndLikeOurEngine) {
 
   // The roll: the mesh at the turning point is the upright mesh turned 20 deg about the roll axis
   // (the tank top's normal 20 deg from z; the STL has 6 digits), and the series reaches 20 deg.
-  std::optional<fs::path> turn;
-  for (const auto& de : fs::directory_iterator(base / "liggghts" / "liggghts"))
-    if (de.path().filename().string().rfind("roll_turn", 0) == 0) turn = de.path();
-  ASSERT_TRUE(turn);
-  const auto tris = io::read_stl(*turn);
-  ASSERT_FALSE(tris.empty());
-  const auto n = (tris[0].b - tris[0].a).cross(tris[0].c - tris[0].a).normalized();  // the first tank-top triangle
-  EXPECT_NEAR(std::acos(std::fabs(n.z())) * 180 / M_PI, 20.0, 1e-3);
+  // At the roll's end it is upright again, where it started.
+  auto mesh_tilt_deg = [&](const std::string& prefix) {
+    std::optional<fs::path> f;
+    for (const auto& de : fs::directory_iterator(base / "liggghts" / "liggghts"))
+      if (de.path().filename().string().rfind(prefix, 0) == 0) f = de.path();
+    if (!f) return -1.0;
+    const auto tris = io::read_stl(*f);
+    if (tris.empty()) return -1.0;
+    const auto n = (tris[0].b - tris[0].a).cross(tris[0].c - tris[0].a).normalized();  // the first tank-top triangle
+    return std::acos(std::min(1.0, std::fabs(n.z()))) * 180 / M_PI;
+  };
+  EXPECT_NEAR(mesh_tilt_deg("roll_turn"), 20.0, 1e-3);
+  EXPECT_NEAR(mesh_tilt_deg("roll_end"), 0.0, 1e-3);
   double max_angle = 0;
   for (const auto& s : r.series) max_angle = std::max(max_angle, s.angle);
   // Samples every 0.02 s (67 steps, on multiples of 67) over the 6.5 s run, all phases: the turning
