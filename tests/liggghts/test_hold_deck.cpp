@@ -158,15 +158,16 @@ TEST(HoldDeck, WhatLiggghtsCannotExpressIsAnInputError) {
   fs::remove_all(dir);
 }
 
-// Acceptance (issue 8, item 4): LIGGGHTS accepts hold-full's deck. Its first 2,100 steps: three
-// insertion batches (about 707 particles each) with the spout updated after each (the update
+// Acceptance (issue 8, item 4): LIGGGHTS accepts hold-full's deck. Its first 1,100 steps: two
+// insertion batches (about 707 particles each) with the spout updated after the first (the update
 // interval shortened to one batch so that the loop's re-creation of the region and fix runs too).
+// 10-20 s on one core, mostly LIGGGHTS' per-step cost of binning the full hold's domain.
 TEST(HoldDeck, LiggghtsAcceptsTheFullHoldDeck) {
   if (!have_liggghts()) GTEST_SKIP() << "liggghts or mpirun not on PATH";
   const auto h = hold("hold-full");
   const auto dir = scratch("full-run");
   liggghts::HoldDeckOptions opt;
-  opt.stop_after_steps = 2100;
+  opt.stop_after_steps = 1100;
   opt.chunk_interval = h.loading.batch_period;
   const auto d = liggghts::write_hold_deck(h, dir, opt);
   const auto tools = liggghts::find_tools();
@@ -176,14 +177,14 @@ TEST(HoldDeck, LiggghtsAcceptsTheFullHoldDeck) {
   EXPECT_EQ(pr.exit_code, 0) << pr.output_tail;
   EXPECT_EQ(lg.error, "") << pr.output_tail;
   EXPECT_TRUE(lg.done) << pr.output_tail;
-  // Three batches went in (steps 1, 1001, 2001): 3 x 4444.44 kg/s x 0.05 s / 0.3142 kg = 2122 +- 3.
+  // Two batches went in (steps 1, 1001): 2 x 4444.44 kg/s x 0.05 s / 0.3142 kg = 1415 +- 2.
   const long atoms = last_atoms(log);
-  EXPECT_NEAR(atoms, 2122, 6) << pr.output_tail;
-  // The spout loop ran: three region positions printed (one per chunk of one batch).
+  EXPECT_NEAR(atoms, 1415, 4) << pr.output_tail;
+  // The spout loop ran: two region positions printed (one per chunk of one batch).
   int spouts = 0;
   std::istringstream in(log);
   for (std::string l; std::getline(in, l);)
     if (l.rfind("CS_SPOUT ", 0) == 0) ++spouts;
-  EXPECT_EQ(spouts, 3);
+  EXPECT_EQ(spouts, 2);
   fs::remove_all(dir);
 }

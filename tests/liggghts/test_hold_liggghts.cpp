@@ -100,9 +100,10 @@ TEST(HoldLiggghts, TinyHoldEndToEndLikeOurEngine) {
   EXPECT_GT(r.series.size(), 300u);
 
   // Slip onset inside the roll, CoG shift towards port (the low side), as on our engine. Seeds 1-4
-  // (results/liggghts/hold/seeds_hold_test.md): onset 17.5-18.1 deg on our engine, 18.2-19.9 deg on
-  // LIGGGHTS (later by 1.5 deg on average: a difference the README reports, not hidden here); shift
-  // 0.05-0.08 m and 0.04-0.06 m, x -0.04 to -0.08 m. The bounds: those ranges with a margin.
+  // (results/liggghts/hold/seeds_hold_test.md): onset 17.5-18.1 deg on our engine, 16.8-18.0 deg on
+  // LIGGGHTS; shift 0.05-0.08 m and 0.06-0.09 m, its x -0.05 to -0.09 m. An earlier deck that ran
+  // every loading batch as its own runs gave 18.2-19.9 deg and 0.04-0.06 m on LIGGGHTS (README).
+  // The bounds: those ranges with a margin.
   ASSERT_TRUE(r.onset.found);
   const double onset = r.summary["slip_onset"]["roll_angle_deg"].get<double>();
   EXPECT_GT(onset, 15.0);
