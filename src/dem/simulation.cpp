@@ -614,6 +614,17 @@ void Simulation::compute_forces() {
   }
 }
 
+void Simulation::store_wall_slots(std::array<WallContact, kWallSlots>& slots, const RawWallContact* next, int n) {
+  // Slots are packed from the front; a slot past n only needs its key cleared (a slot whose key is
+  // -1 is never read), so the 336-byte array is not rewritten for every particle at every step.
+  for (int s = 0; s < n; ++s) {
+    slots[s].key = next[s].key;
+    slots[s].h.shear = Vec3(next[s].h[0], next[s].h[1], next[s].h[2]);
+    slots[s].h.roll = Vec3(next[s].h[3], next[s].h[4], next[s].h[5]);
+  }
+  for (int s = n; s < kWallSlots; ++s) slots[s].key = -1;
+}
+
 void Simulation::compute_wall_contacts(std::size_t i) {
   struct Hit {
     std::int64_t key;
@@ -635,7 +646,7 @@ void Simulation::compute_wall_contacts(std::size_t i) {
     }
     if (planes_only) {
       std::array<WallContact, kWallSlots>& slots = wslots_[i];
-      std::array<WallContact, kWallSlots> next;
+      RawWallContact next[kWallSlots];  // uninitialised: only [0, ns) is written and read
       int ns = 0;
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
       for (std::uint32_t q = wrow_[i]; q < wrow_[i + 1]; ++q) {
@@ -662,10 +673,9 @@ void Simulation::compute_wall_contacts(std::size_t i) {
                                                          settings_.dt, settings_.forbid_attraction, hist);
         f += res.force;
         t += -cr * kin.n.cross(res.tangential) + res.roll_torque;
-        if (ns < kWallSlots) next[ns++] = {key, hist};
+        if (ns < kWallSlots) next[ns++].set(key, hist);
       }
-      for (int s = ns; s < kWallSlots; ++s) next[s] = WallContact{};
-      slots = next;
+      store_wall_slots(slots, next, ns);
       p_.f[i] += f;
       p_.torque[i] += t;
       return;
@@ -716,7 +726,7 @@ void Simulation::compute_wall_contacts(std::size_t i) {
   // 2. Histories: same element; else inherit from a vanished contact of the same surface
   //    (a sphere rolling from one triangle onto its neighbour keeps its history).
   std::array<WallContact, kWallSlots>& slots = wslots_[i];
-  std::array<WallContact, kWallSlots> old = slots;
+  const std::array<WallContact, kWallSlots>& old = slots;  // read before store_wall_slots below
   bool used[kWallSlots] = {false, false, false, false, false, false};
   int slot_of_hit[kMaxHits];
   for (int h = 0; h < nh; ++h) {
@@ -752,7 +762,7 @@ void Simulation::compute_wall_contacts(std::size_t i) {
   int coef_mat = -1;
   Vec3 f = Vec3::Zero(), t = Vec3::Zero();
   int nslot = 0;
-  std::array<WallContact, kWallSlots> next;
+  RawWallContact next[kWallSlots];
   for (int h = 0; h < nh; ++h) {
     const Hit& H = hits[h];
     const int wm = groups_[H.group].material;
@@ -773,10 +783,9 @@ void Simulation::compute_wall_contacts(std::size_t i) {
     const ContactResult res = ContactModel::evaluate(kin, *coef_cache, settings_.dt, settings_.forbid_attraction, hist);
     f += res.force;
     t += -cr * H.n.cross(res.tangential) + res.roll_torque;
-    if (nslot < kWallSlots) next[nslot++] = {H.key, hist};
+    if (nslot < kWallSlots) next[nslot++].set(H.key, hist);
   }
-  for (int s = nslot; s < kWallSlots; ++s) next[s] = WallContact{};
-  slots = next;
+  store_wall_slots(slots, next, nslot);
   p_.f[i] += f;
   p_.torque[i] += t;
 }

@@ -142,6 +142,17 @@ class Simulation {
     std::int64_t key = -1;  // wall_key, -1 = empty
     ContactHistory h;
   };
+  // Scratch form of a wall contact with no initialisers (built on the stack in the hot loop).
+  struct RawWallContact {
+    std::int64_t key;
+    double h[6];  // shear xyz, roll xyz
+    void set(std::int64_t k, const ContactHistory& c) {
+      key = k;
+      h[0] = c.shear.x(), h[1] = c.shear.y(), h[2] = c.shear.z();
+      h[3] = c.roll.x(), h[4] = c.roll.y(), h[5] = c.roll.z();
+    }
+  };
+  static void store_wall_slots(std::array<WallContact, kWallSlots>& slots, const RawWallContact* next, int n);
 
   void update_walls(double t);
   void rebuild(bool sort_allowed = true);
