@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <random>
 #include <ctime>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -75,12 +76,17 @@ void run_bench(const BenchOptions& o) {
   s.domain_lo = Vec3(-0.05, -0.05, -0.05);
   s.domain_hi = Vec3(W + 0.05, D + 0.05, a * nz + 0.2);
   s.dt = 5e-5;  // settling only; the timed part uses the paper's 1e-5
-  Simulation settle(s, mats);
   WallGroup box;
   box.name = "box";
   box.material = 1;
   box.planes = {{Vec3::Zero(), Vec3::UnitX()}, {Vec3(W, 0, 0), -Vec3::UnitX()}, {Vec3::Zero(), Vec3::UnitY()},
                 {Vec3(0, D, 0), -Vec3::UnitY()}, {Vec3::Zero(), Vec3::UnitZ()}};
+  // The settling engine lives only until its state is taken, so that the resident memory
+  // measured after the timed steps is that of one engine.
+  EngineState st;
+  double settle_wall = 0;
+  {
+  Simulation settle(s, mats);
   settle.add_wall_group(box);
   std::mt19937_64 rng(o.seed);
   std::uniform_real_distribution<double> jit(-0.05 * r, 0.05 * r);
@@ -92,15 +98,17 @@ void run_bench(const BenchOptions& o) {
                             Vec3::Zero(), r, 0);
   const auto t0 = std::chrono::steady_clock::now();
   settle.step(static_cast<long>(o.settle_time / s.dt));
-  const double settle_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  settle_wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  st = settle.save_state();
+  }
   // Timed part at dt = 1e-5 from the settled state.
   s.dt = 1e-5;
   Simulation sim(s, mats);
   sim.add_wall_group(box);
-  EngineState st = settle.save_state();
   st.x_at_build.clear();  // a fresh list for the new engine
   st.contacts.clear();
   sim.load_state(st);
+  st = EngineState{};
   if (!o.write_data.empty()) write_liggghts_data(o.write_data, sim, W, D, s.domain_hi.z());
   sim.step(1);
   auto cpu_now = [] {
@@ -119,13 +127,25 @@ void run_bench(const BenchOptions& o) {
   const double cpu_rate = static_cast<double>(sim.particles().size()) * o.steps / (cpu / nthreads);
   const double rate = static_cast<double>(sim.particles().size()) * o.steps / secs;
   const Stats stt = sim.stats();
+  // Resident memory now (one engine, after the timed steps) against the engine's own accounting
+  // (what `cargoslip hold --dry-run` multiplies out for the full hold).
+  double resident = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    long size_pages = 0, resident_pages = 0;
+    if (std::fscanf(f, "%ld %ld", &size_pages, &resident_pages) == 2)
+      resident = static_cast<double>(resident_pages) * static_cast<double>(sysconf(_SC_PAGESIZE));
+    std::fclose(f);
+  }
+  const double accounted = static_cast<double>(sim.particles().size()) * Simulation::bytes_per_particle(nthreads) +
+                           static_cast<double>(sim.pair_count()) * Simulation::bytes_per_pair();
   if (o.json) {
     nlohmann::json j = {{"particles", sim.particles().size()}, {"threads", o.threads}, {"steps", o.steps},
                         {"dt", 1e-5}, {"wall_seconds", secs}, {"settle_seconds", settle_wall},
                         {"pairs", sim.pair_count()}, {"contacts", sim.contact_count()},
                         {"neighbour_builds", sim.neighbour_builds()}, {"kinetic_energy", stt.kinetic_energy},
                         {"cpu_seconds", cpu}, {"particle_steps_per_cpu_second_per_thread", cpu_rate / nthreads},
-                        {"particle_steps_per_second", rate}};
+                        {"particle_steps_per_second", rate}, {"resident_bytes", resident},
+                        {"accounted_bytes", accounted}};
     std::printf("%s\n", j.dump().c_str());
     return;
   }
@@ -135,6 +155,8 @@ void run_bench(const BenchOptions& o) {
               o.settle_time, settle_wall, o.steps, o.threads, secs);
   std::printf("cpu: %.3f s over %d threads: %.4g particle-steps per cpu-second per thread\n", cpu, nthreads,
               cpu_rate / nthreads);
+  std::printf("memory: %.4g B resident (whole process), %.4g B accounted by the engine (particles + pairs)\n",
+              resident, accounted);
   std::printf("particle-steps/s: %.4g\n", rate);
 }
 
