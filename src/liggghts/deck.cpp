@@ -55,6 +55,15 @@ std::string deck_number(double v) {
 
 const char* const kContactModel = "model hertz tangential history rolling_friction epsd2";
 const char* const kDumpColumns = "id x y z vx vy vz omegax omegay omegaz radius";
+const char* const kNeedSetup = "variable cs_pre string yes\n";
+
+std::string run_line(const std::string& steps) {
+  return "run " + steps + " pre ${cs_pre} post no\nvariable cs_pre string no\n";
+}
+
+std::string write_state_dump(const std::string& file) {
+  return "write_dump all custom " + file + " " + kDumpColumns + "\n";
+}
 
 void write_material_section(std::ostream& os, const Experiment& e) {
   const auto& pm = e.particle_material;
@@ -242,6 +251,8 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
      << "create_box 2 domain\n";
   const double skin = e.numerics.skin > 0 ? e.numerics.skin : 0.5 * e.particle.radius();
   os << "neighbor " << num(skin) << " bin\nneigh_modify delay 0\n\n";
+  os << "# runs set LIGGGHTS up (pre yes) only after a fix/unfix/region/dump change (see deck.h)\n" << kNeedSetup
+     << "\n";
 
   write_material_section(os, e);
 
@@ -297,7 +308,7 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
   const std::size_t n_charge = e.charge_particles();
   bool feed_used = false;
   std::int64_t steps_total = 0;  // steps written so far (for stop_after_steps: an upper bound)
-  const RunEmitter chunk_run = [&](std::int64_t n) { os << "run " << n << " post no\n"; };
+  const RunEmitter chunk_run = [&](std::int64_t n) { os << run_line(std::to_string(n)); };
 
   for (std::size_t i = 0; i < e.phases.size(); ++i) {
     const PhaseSpec& ph = e.phases[i];
@@ -323,6 +334,7 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
       }
     }
     if (meshes_changed) mesh_wall();
+    if (!ph.remove_walls.empty()) os << kNeedSetup;
     const std::int64_t max_steps = experiment::steps_in(ph.max_time, dt);
     const std::int64_t min_steps = std::llround(ph.min_time / dt);
     if (ph.until == "charge_in") {
@@ -342,7 +354,7 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
          << " vel constant " << num(f.velocity.x()) << " " << num(f.velocity.y()) << " " << num(f.velocity.z())
          << " omega constant " << num(f.angular_velocity.x()) << " " << num(f.angular_velocity.y()) << " "
          << num(f.angular_velocity.z()) << " region feed ntry_mc 100000\n";
-      os << "variable ninserted equal f_ins[1]\n";
+      os << "variable ninserted equal f_ins[1]\n" << kNeedSetup;
       // Chunks of one insertion period: the k-th chunk's first step inserts batch k, so the
       // check after that step sees the charge in at the step it went in (as our engine does).
       const std::int64_t chunks = (max_steps + d.batch_steps - 1) / d.batch_steps;
@@ -361,7 +373,8 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
       os << "print \"CS_PHASE_END " << ph_name << " charge_in ${stepnow}\"\n"
          << "label " << pid << "_end\n"
          << "print \"CS_INSERTED ${ninserted}\"\n"
-         << "unfix ins\n";
+         << "unfix ins\n"
+         << kNeedSetup;
       steps_total += max_steps + extra;
     } else if (ph.until == "at_rest") {
       write_at_rest_loop(os, pid, ph_name, max_steps, min_steps, d.check_steps, e.at_rest, chunk_run);
@@ -376,9 +389,7 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
     // The phase's end state.
     const std::string dump = phase_dump_name(ph.name);
     d.phase_dumps.push_back(dump);
-    os << "dump " << pid << "_state all custom 1 " << dump << " " << kDumpColumns << "\n"
-       << "run 0 post no\n"
-       << "undump " << pid << "_state\n\n";
+    os << write_state_dump(dump) << "\n";
   }
   os << "print \"CS_DONE ${stepnow}\"\n";
   d.text = os.str();
@@ -390,7 +401,7 @@ Deck write_deck(const Experiment& e, const fs::path& dir, const DeckOptions& opt
     // Replace the first phase's loop by one short run.
     const auto loop = head.find("variable ph0_i loop");
     if (loop != std::string::npos) head = head.substr(0, loop);
-    head += "run " + std::to_string(opt.stop_after_steps) + "\nprint \"CS_DONE ${stepnow}\"\n";
+    head += run_line(std::to_string(opt.stop_after_steps)) + "print \"CS_DONE ${stepnow}\"\n";
     d.text = head;
   }
   (void)steps_total;

@@ -59,6 +59,20 @@ std::string deck_number(double v);
 extern const char* const kContactModel;
 /// The columns of every particle dump the decks write.
 extern const char* const kDumpColumns;
+/// Run boundaries. A LIGGGHTS 3.8 `run` with `pre yes` (the default) calls Verlet::setup()
+/// (src/verlet.cpp), which rebuilds the neighbour lists and recomputes every force with the
+/// full-step velocities, and rolling_friction epsd2 (src/rolling_model_epsd2.h, calcRollTorque)
+/// adds kr w dt to its rolling-spring history at every force call, setup's included (it does not
+/// look at shearupdate); the first step then integrates from those forces. So cutting a run in
+/// two changed the trajectory (results/liggghts/README.md, "Run boundaries"). With `pre no`,
+/// Run::command (src/run.cpp) skips lmp->init() and the setup: consecutive runs are bit for bit
+/// one run. The decks write every run as run_line() ("pre ${cs_pre}") and kNeedSetup after each
+/// command that needs LIGGGHTS' init (fix, unfix, region, dump, undump), so only those runs set up.
+extern const char* const kNeedSetup;  // "variable cs_pre string yes\n"
+/// "run <steps> pre ${cs_pre} post no" and "variable cs_pre string no" (steps: a number or $(...)).
+std::string run_line(const std::string& steps);
+/// The end-state dump of a phase (or any moment) without a run: write_dump, no setup.
+std::string write_state_dump(const std::string& file);
 /// Emits one `run` of n steps into the deck (plain, or capped for stop_after_steps).
 using RunEmitter = std::function<void(std::int64_t n)>;
 /// The material fixes (types 1 particle, 2 wall), pair style, timestep and gravity.

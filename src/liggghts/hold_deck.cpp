@@ -111,6 +111,8 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
      << "create_box 2 domain\n";
   const double skin = e.numerics.skin > 0 ? e.numerics.skin : 0.5 * r;
   os << "neighbor " << num(skin) << " bin\nneigh_modify delay 0\n\n";
+  os << "# runs set LIGGGHTS up (pre yes) only after a fix/unfix/region/dump change (see deck.h)\n" << kNeedSetup
+     << "\n";
   write_material_section(os, e);
 
   os << "# the hold's walls (tank top, hoppers, side shell, topside tanks" << (h.periodic() ? "" : ", bulkheads")
@@ -148,15 +150,15 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
   // A run of `expr` steps (a formula), capped at stop_after_steps when that is set.
   const auto run_expr = [&](const std::string& expr) {
     if (!stopping) {
-      os << "run $(" << expr << ") post no\n";
+      os << run_line("$(" + expr + ")");
       return;
     }
-    os << "run $(" << fmin(expr, S + "-v_stepnow") << ") post no\n"
+    os << run_line("$(" + fmin(expr, S + "-v_stepnow") + ")")
        << "if \"${stepnow} >= " << S << "\" then \"jump SELF cs_stop\"\n";
   };
   const RunEmitter run = [&](std::int64_t n) {
     if (!stopping)
-      os << "run " << n << " post no\n";
+      os << run_line(std::to_string(n));
     else
       run_expr(std::to_string(n));
   };
@@ -174,6 +176,7 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
     if (static_cast<int>(i) == roll_index) {
       if (opt.samples && !opt.samples_all_phases)
         os << "dump samp all custom " << d.sample_steps << " " << d.sample_pattern << " " << kDumpColumns << "\n";
+      os << kNeedSetup;  // the roll's fixes (and the sample dump)
       const double ax = h.geometry.roll_axis_x, az = h.geometry.roll_axis_z, A = h.roll.amplitude;
       const std::string origin = "origin " + num(ax) + " 0 " + num(az);
       // Positive roll = anticlockwise looking forward (+y) = right-handed about -y (starboard up).
@@ -195,7 +198,7 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
       write_timed_steps(os, pid + "o", name, d.out_steps, d.chunk_steps, run);
       os << "unfix roll_out\n"
          << "print \"CS_ROLL_TURN ${stepnow}\"\n"
-         << "dump rollmesh all mesh/stl 1 roll_turn*.stl " << d.mesh_fix << "\nrun 0 post no\nundump rollmesh\n";
+         << "write_dump all mesh/stl roll_turn*.stl " << d.mesh_fix << "\n";
       if (h.roll.profile == "constant") {
         os << "# roll back: to upright in " << d.back_steps << " steps at " << num(d.rate_back) << " rad/s\n"
            << "fix roll_back all move/mesh mesh " << d.mesh_fix << " rotate " << origin << " axis 0 1 0 period "
@@ -207,11 +210,12 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
            << "fix roll_back all move/mesh mesh " << d.mesh_fix << " rotate/variable " << origin
            << " axis 0 -1 0 omega v_roll_wb\n";
       }
+      os << kNeedSetup;  // roll_back
       write_timed_steps(os, pid + "b", name, d.back_steps, d.chunk_steps, run);
       os << "unfix roll_back\nprint \"CS_ROLL_END ${stepnow}\"\n"
-         << "dump rollmesh all mesh/stl 1 roll_end*.stl " << d.mesh_fix << "\nrun 0 post no\nundump rollmesh\n";
+         << "write_dump all mesh/stl roll_end*.stl " << d.mesh_fix << "\n" << kNeedSetup;
       write_timed_steps(os, pid + "r", name, roll_steps - d.out_steps - d.back_steps, d.chunk_steps, run);
-      if (opt.samples && !opt.samples_all_phases) os << "undump samp\n";
+      if (opt.samples && !opt.samples_all_phases) os << "undump samp\n" << kNeedSetup;
       os << "print \"CS_PHASE_END " << name << " time ${stepnow}\"\n";
     } else if (ph.until == "charge_in") {
       require(!feed_used, "phases." + name + ".until", "charge_in",
@@ -245,7 +249,8 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
          << " nparticles $(" << n_charge << "-v_nbase) massrate " << num(L.mass_rate) << " insert_every " << B
          << " overlapcheck yes all_in yes maxattempt " << std::max<std::int64_t>(1, L.max_attempts)
          << " vel constant " << num(L.velocity.x()) << " " << num(L.velocity.y()) << " " << num(L.velocity.z())
-         << " omega constant 0 0 0 region feed ntry_mc 100000\n";
+         << " omega constant 0 0 0 region feed ntry_mc 100000\n"
+         << kNeedSetup;
       const std::string left = std::to_string(total_batches) + "-v_nbat";
       os << "variable " << pid << "_kb equal $(" << fmin(std::to_string(KB), left) << ")\n";
       // A chunk that cannot complete the charge (more left than its batches can insert at most:
@@ -268,7 +273,8 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
          << "label " << pid << "_chunkend\n"
          << "variable nbase equal $(v_nbase+f_ins[1])\n"
          << "variable nbat equal $(v_nbat+v_" << pid << "_kb)\n"
-         << "unfix ins\nregion feed delete\n";
+         << "unfix ins\nregion feed delete\n"
+         << kNeedSetup;
       // Our engine's rule: sb = max(sb, min(pile top + clearance, hatch - region height)).
       const std::string highest = num(h.geometry.hatch_z - L.region_height);
       os << "variable sb equal $(" << fmax("v_sb", fmin("c_ptop+" + num(L.clearance), highest)) << ")\n"
@@ -278,7 +284,7 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
          << "label " << pid << "_charged\n"
          << "variable nbase equal $(v_nbase+f_ins[1])\n"
          << "unfix ins\nregion feed delete\n"
-         << "print \"CS_CHARGE_IN " << name << " ${stepnow}\"\n";
+         << kNeedSetup << "print \"CS_CHARGE_IN " << name << " ${stepnow}\"\n";
       const std::int64_t extra = std::llround(ph.extra_time / dt);
       if (extra > 0) run(extra);
       os << "print \"CS_PHASE_END " << name << " charge_in ${stepnow}\"\n"
@@ -294,9 +300,7 @@ HoldDeck write_hold_deck(const HoldExperiment& h, const fs::path& dir, const Hol
     }
     const std::string dump = phase_dump_name(name);
     d.phase_dumps.push_back(dump);
-    os << "dump " << pid << "_state all custom 1 " << dump << " " << kDumpColumns << "\n"
-       << "run 0 post no\n"
-       << "undump " << pid << "_state\n\n";
+    os << write_state_dump(dump) << "\n";
   }
   if (stopping) os << "label cs_stop\n";
   os << "print \"CS_DONE ${stepnow}\"\n";

@@ -87,7 +87,16 @@ TEST(HoldDeck, FullHoldMeshRollAndSpout) {
   EXPECT_TRUE(has(t, "nparticles $(3183099-v_nbase) massrate 4444.444444 insert_every 1000 overlapcheck yes"));
   // A chunk runs whole unless it could complete the charge (at most 708 per batch: 707.4 on average).
   EXPECT_TRUE(has(t, "if \"$(3183099-v_nbase) <= $(v_ph0_kb*708)\" then \"jump SELF ph0_batches\"\n"));
-  EXPECT_TRUE(has(t, "run $(v_ph0_kb*1000) post no\n"));
+  EXPECT_TRUE(has(t, "run $(v_ph0_kb*1000) pre ${cs_pre} post no\nvariable cs_pre string no\n"));
+  // Run boundaries (deck.h): every run continues without a set-up unless a fix, region or dump
+  // changed; the chunk's new insertion fix asks for one; phase ends are written by write_dump.
+  EXPECT_FALSE(std::regex_search(t, std::regex("(^|\n)run [^\n]*\n(?!variable cs_pre string no\n)")));
+  EXPECT_FALSE(std::regex_search(t, std::regex("(^|\n)run (?![^\n]* pre \\$\\{cs_pre\\} post no\n)")));
+  EXPECT_TRUE(has(t, "ntry_mc 100000\nvariable cs_pre string yes\n"));
+  EXPECT_TRUE(has(t, "unfix ins\nregion feed delete\nvariable cs_pre string yes\n"));
+  EXPECT_TRUE(has(t, "write_dump all custom phase_load.dump id x y z"));
+  EXPECT_TRUE(has(t, "write_dump all mesh/stl roll_turn*.stl hold_mesh\n"));
+  EXPECT_FALSE(has(t, "run 0"));
   // "time" phases run in chunks of 0.5 s (10000 steps): settle 5 s, each roll leg 5 s.
   EXPECT_EQ(d.chunk_steps, 10000);
   EXPECT_TRUE(has(t, "variable ph1_i loop 10\n"));
