@@ -134,6 +134,51 @@ void write_at_rest_loop(std::ostream& os, const std::string& pid, const std::str
 }
 
 // ---------------------------------------------------------------- reading a run back
+void open_run_place(RunPlace& place, const std::optional<fs::path>& out_dir, const experiment::Experiment& e,
+                    const fs::path& source) {
+  if (out_dir) {
+    place.folder.emplace(*out_dir);
+    place.deck_dir = place.folder->dir() / "liggghts";
+    std::ostringstream hdr;
+    hdr << "experiment as run by cargoslip " << version() << " on LIGGGHTS (from " << source.string() << ")\n"
+        << "overrides applied: mu_s = " << e.particle_material.friction
+        << ", mu_r = " << e.particle_material.rolling_friction << ", seed = " << e.seed;
+    write_file_atomic(place.folder->dir() / "experiment.toml", experiment::to_toml(e, hdr.str()));
+  } else {
+    place.scratch.emplace();
+    place.deck_dir = place.scratch->path;
+  }
+}
+
+RunLog run_deck(const Tools& tools, int np, const RunPlace& place, const fs::path& input, const Progress& progress,
+                const std::string& what, std::string* log_text) {
+  progress.event("[liggghts] mpirun -np " + std::to_string(np) + " liggghts -in " + input.string());
+  const fs::path log_file = place.deck_dir / "log.liggghts", out_file = place.deck_dir / "liggghts.out";
+  const ProcessResult pr = run_liggghts(tools, np, input, log_file, out_file);
+  RunLog lg;
+  if (fs::exists(log_file)) {
+    const std::string text = read_file(log_file, "LIGGGHTS log");
+    lg = parse_run_log_text(text);
+    if (log_text) *log_text = text;
+  }
+  if (pr.exit_code != 0 || !lg.done) {
+    std::string kept;
+    if (place.folder) {  // keep the deck and log for a look (the run folder itself is not committed)
+      fs::path failed = place.folder->final_path();
+      failed += ".liggghts-failed";
+      std::error_code ec;
+      fs::remove_all(failed, ec);
+      fs::rename(place.deck_dir, failed, ec);
+      if (!ec) kept = " (deck and log kept in " + failed.string() + ")";
+    }
+    throw std::runtime_error("liggghts: the " + what + " failed (exit status " + std::to_string(pr.exit_code) +
+                             "): " + (!lg.error.empty() ? lg.error : pr.output_tail) + kept);
+  }
+  progress.event("[liggghts] done: " + std::to_string(lg.particle_steps) + " particle-steps in " +
+                 std::to_string(lg.loop_seconds) + " s loop time");
+  return lg;
+}
+
 ScratchDir::ScratchDir() {
   static std::atomic<int> counter{0};
   std::random_device rd;

@@ -11,15 +11,20 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "common/files.h"
+#include "common/progress.h"
 #include "dem/particles.h"
 #include "dem/walls.h"
 #include "experiment/experiment.h"
 #include "experiment/sequence.h"
 #include "io/particle_frame.h"
+#include "liggghts/run_log.h"
+#include "liggghts/tools.h"
 
 namespace cs::liggghts {
 
@@ -96,6 +101,22 @@ struct ScratchDir {
   ScratchDir(const ScratchDir&) = delete;
   ScratchDir& operator=(const ScratchDir&) = delete;
 };
+/// Where a LIGGGHTS run works: with an output folder, its run folder (written atomically) and
+/// the deck under RUN/liggghts/, with RUN/experiment.toml the experiment as run (header: the
+/// source file, mu_s, mu_r and the seed applied); without one, a scratch folder.
+struct RunPlace {
+  std::optional<RunFolder> folder;
+  std::optional<ScratchDir> scratch;
+  std::filesystem::path deck_dir;
+};
+void open_run_place(RunPlace& place, const std::optional<std::filesystem::path>& out_dir,
+                    const experiment::Experiment& e, const std::filesystem::path& source);
+/// Run a written deck with `mpirun -np np liggghts` in place.deck_dir and parse its log (its
+/// text in *log_text if given). A failed run (non-zero exit or no end marker) keeps the deck and
+/// log beside the run folder (RUN.liggghts-failed) and throws, quoting LIGGGHTS' ERROR line;
+/// `what` names the run in the message ("run", "hold run").
+RunLog run_deck(const Tools& tools, int np, const RunPlace& place, const std::filesystem::path& input,
+                const Progress& progress, const std::string& what, std::string* log_text = nullptr);
 /// A dump's frame as particles of one density.
 dem::Particles to_particles(const io::ParticleFrame& f, double density);
 /// Particles, kinetic energy (translational + rotational), mean and max speed.

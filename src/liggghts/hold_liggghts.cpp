@@ -59,23 +59,10 @@ HoldOutcome run_hold_liggghts(const HoldExperiment& e0, const RigOverrides& o, c
   const Tools tools = find_tools();
   Progress progress(!opt.quiet);
 
-  std::optional<RunFolder> folder;
-  std::optional<ScratchDir> scratch;
-  fs::path deck_dir;
-  if (opt.out_dir) {
-    folder.emplace(*opt.out_dir);
-    deck_dir = folder->dir() / "liggghts";
-  } else {
-    scratch.emplace();
-    deck_dir = scratch->path;
-  }
-  if (folder) {
-    std::ostringstream hdr;
-    hdr << "experiment as run by cargoslip " << version() << " on LIGGGHTS (from " << e0.base.source.string()
-        << ")\nmaterial: mu_s = " << e.particle_material.friction
-        << ", mu_r = " << e.particle_material.rolling_friction << ", seed = " << e.seed;
-    write_file_atomic(folder->dir() / "experiment.toml", to_toml(e, hdr.str()));
-  }
+  RunPlace place;
+  open_run_place(place, opt.out_dir, e, e0.base.source);
+  std::optional<RunFolder>& folder = place.folder;
+  const fs::path& deck_dir = place.deck_dir;
   HoldDeckOptions dopt = deck_opt;
   dopt.snapshots = deck_opt.snapshots && folder && opt.snapshots;
   dopt.samples = true;
@@ -83,30 +70,9 @@ HoldOutcome run_hold_liggghts(const HoldExperiment& e0, const RigOverrides& o, c
   const double dt = e.numerics.dt;
   const Scenario sc = build_hold_scenario(h, 1, std::make_shared<double>(std::numeric_limits<double>::infinity()));
 
-  progress.event("[liggghts] mpirun -np " + std::to_string(eng.np) + " liggghts -in " + deck.input.string());
-  const fs::path log_file = deck_dir / "log.liggghts", out_file = deck_dir / "liggghts.out";
-  const ProcessResult pr = run_liggghts(tools, eng.np, deck.input, log_file, out_file);
-  RunLog lg;
   std::string log_text;
-  if (fs::exists(log_file)) {
-    log_text = read_file(log_file, "LIGGGHTS log");
-    lg = parse_run_log_text(log_text);
-  }
-  if (pr.exit_code != 0 || !lg.done) {
-    std::string kept;
-    if (folder) {  // keep the deck and log for a look
-      fs::path failed = folder->final_path();
-      failed += ".liggghts-failed";
-      std::error_code ec;
-      fs::remove_all(failed, ec);
-      fs::rename(deck_dir, failed, ec);
-      if (!ec) kept = " (deck and log kept in " + failed.string() + ")";
-    }
-    throw std::runtime_error("liggghts: the hold run failed (exit status " + std::to_string(pr.exit_code) +
-                             "): " + (!lg.error.empty() ? lg.error : pr.output_tail) + kept);
-  }
-  progress.event("[liggghts] done: " + std::to_string(lg.particle_steps) + " particle-steps in " +
-                 std::to_string(lg.loop_seconds) + " s loop time");
+  const RunLog lg = run_deck(tools, eng.np, place, deck.input, progress, "hold run", &log_text);
+  const fs::path log_file = deck_dir / "log.liggghts";
   require(lg.phases.size() == e.phases.size(), "liggghts log", log_file.string(),
           "has " + std::to_string(lg.phases.size()) + " phases, the experiment " + std::to_string(e.phases.size()));
 

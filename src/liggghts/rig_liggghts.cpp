@@ -40,50 +40,17 @@ RigOutcome run_rig_liggghts(const Experiment& e0, const RigOverrides& o, const R
   const Tools tools = find_tools();
   Progress progress(!opt.quiet);
 
-  std::optional<RunFolder> folder;
-  std::optional<ScratchDir> scratch;
-  fs::path deck_dir;
-  if (opt.out_dir) {
-    folder.emplace(*opt.out_dir);
-    deck_dir = folder->dir() / "liggghts";
-  } else {
-    scratch.emplace();
-    deck_dir = scratch->path;
-  }
-  if (folder) {
-    std::ostringstream hdr;
-    hdr << "experiment as run by cargoslip " << version() << " on LIGGGHTS (from " << e0.source.string() << ")\n"
-        << "overrides applied: mu_s = " << e.particle_material.friction
-        << ", mu_r = " << e.particle_material.rolling_friction << ", seed = " << e.seed;
-    write_file_atomic(folder->dir() / "experiment.toml", to_toml(e, hdr.str()));
-  }
+  RunPlace place;
+  open_run_place(place, opt.out_dir, e, e0.source);
+  std::optional<RunFolder>& folder = place.folder;
+  const fs::path& deck_dir = place.deck_dir;
   DeckOptions dopt;
   dopt.snapshots = folder && opt.snapshots;
   const Deck deck = write_deck(e, deck_dir, dopt);
   const Scenario sc = build_scenario(e, 1);  // for the time-step report only
 
-  progress.event("[liggghts] mpirun -np " + std::to_string(eng.np) + " liggghts -in " + deck.input.string());
-  const fs::path log_file = deck_dir / "log.liggghts", out_file = deck_dir / "liggghts.out";
-  const ProcessResult pr = run_liggghts(tools, eng.np, deck.input, log_file, out_file);
-  RunLog lg;
-  if (fs::exists(log_file)) lg = parse_run_log(log_file);
-  if (pr.exit_code != 0 || !lg.done) {
-    std::string why = !lg.error.empty() ? lg.error : pr.output_tail;
-    std::string kept;
-    if (folder) {  // keep the deck and log for a look (the run folder itself is not committed)
-      fs::path failed = folder->final_path();
-      failed += ".liggghts-failed";
-      std::error_code ec;
-      fs::remove_all(failed, ec);
-      fs::rename(deck_dir, failed, ec);
-      if (!ec) kept = " (deck and log kept in " + failed.string() + ")";
-    }
-    throw std::runtime_error("liggghts: the run failed (exit status " + std::to_string(pr.exit_code) + "): " + why +
-                             kept);
-  }
-  progress.event("[liggghts] done: " + std::to_string(lg.particle_steps) + " particle-steps in " +
-                 std::to_string(lg.loop_seconds) + " s loop time");
-
+  const RunLog lg = run_deck(tools, eng.np, place, deck.input, progress, "run");
+  const fs::path log_file = deck_dir / "log.liggghts";
   const double dt = e.numerics.dt;
   const double density = e.particle.density;
   auto read_phase = [&](std::size_t i) {
