@@ -15,6 +15,7 @@
 #include "experiment/hold_cost.h"
 #include "experiment/hold_experiment.h"
 #include "experiment/hold_run.h"
+#include "experiment/sequence.h"
 #include "liggghts/hold_liggghts.h"
 #include "theory/paper_table3.h"
 
@@ -173,6 +174,8 @@ void run(const HoldArgs& a) {
     opt.out_dir = os.str();
   }
   cs::require(a.engine == "cargoslip" || a.engine == "liggghts", "--engine", a.engine, "known: cargoslip, liggghts");
+  // Ctrl-C / kill: stop at the next chunk (or stop LIGGGHTS) so the partial run folder is removed.
+  cs::experiment::stop_on_signals();
   cs::require(a.samples == "all" || a.samples == "roll", "--samples", a.samples, "known: all, roll");
   cs::liggghts::HoldDeckOptions deck;
   deck.samples_all_phases = a.samples == "all";

@@ -48,8 +48,7 @@ void run(const RigArgs& a) {
     opt.out_dir = os.str();
   }
   // Ctrl-C / kill: stop at the next chunk so the partial run folder is removed.
-  std::signal(SIGINT, [](int) { cs::experiment::request_stop(); });
-  std::signal(SIGTERM, [](int) { cs::experiment::request_stop(); });
+  cs::experiment::stop_on_signals();
   cs::require(a.engine == "cargoslip" || a.engine == "liggghts", "--engine", a.engine, "known: cargoslip, liggghts");
   RigOutcome r = a.engine == "liggghts" ? cs::liggghts::run_rig_liggghts(e, o, opt, {a.np, true}) : run_rig(e, o, opt);
   if (a.json) {

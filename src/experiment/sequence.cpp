@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <csignal>
 #include <chrono>
 #include <stdexcept>
 #include <cmath>
@@ -35,6 +36,11 @@ namespace {
 std::atomic<bool> g_stop{false};
 }
 void request_stop() { g_stop.store(true); }
+bool stop_requested() { return g_stop.load(); }
+void stop_on_signals() {
+  std::signal(SIGINT, [](int) { request_stop(); });
+  std::signal(SIGTERM, [](int) { request_stop(); });
+}
 
 std::int64_t steps_in(double interval, double dt) {
   return std::max<std::int64_t>(1, std::llround(interval / dt));

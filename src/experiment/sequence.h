@@ -50,6 +50,11 @@ Scenario build_scenario(const Experiment& e, int threads);
 /// Ask running sequences to stop (async-signal-safe): the next chunk boundary throws
 /// std::runtime_error("interrupted"), so run folders are cleaned up by unwinding.
 void request_stop();
+/// Whether request_stop() was called (e.g. by a SIGINT handler): long waits poll it.
+bool stop_requested();
+/// SIGINT and SIGTERM call request_stop(): the run stops at its next chunk (or stops LIGGGHTS),
+/// throws, and its partial run folder is removed. For commands that poll stop_requested().
+void stop_on_signals();
 
 /// Whole steps in `interval` at time step dt (at least 1).
 std::int64_t steps_in(double interval, double dt);

@@ -1,6 +1,9 @@
 // cargoslip liggghts: locating and launching mpirun + liggghts (see tools.h).
 #include "liggghts/tools.h"
 
+#include <signal.h>
+#include <sys/prctl.h>
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -13,6 +16,7 @@
 #include <sstream>
 
 #include "common/error.h"
+#include "experiment/sequence.h"
 
 extern char** environ;
 
@@ -90,6 +94,10 @@ ProcessResult run_process(const std::vector<std::string>& argv, const fs::path& 
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("liggghts: fork failed: " + std::string(std::strerror(errno)));
   if (pid == 0) {
+    // Its own process group (so an interrupt can stop mpirun and its ranks together), and a
+    // SIGTERM if cargoslip itself dies.
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::chdir(dir.c_str()) != 0) ::_exit(126);
     const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
@@ -102,9 +110,23 @@ ProcessResult run_process(const std::vector<std::string>& argv, const fs::path& 
     ::execve(args[0], args.data(), envp.data());
     ::_exit(127);
   }
+  ::setpgid(pid, pid);  // as the child does (whichever runs first)
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw std::runtime_error("liggghts: waitpid failed");
+  for (;;) {
+    const pid_t w = ::waitpid(pid, &status, WNOHANG);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) throw std::runtime_error("liggghts: waitpid failed");
+    if (experiment::stop_requested()) {
+      // Ctrl-C / SIGTERM on cargoslip: stop mpirun and its ranks, then report the interruption.
+      ::kill(-pid, SIGTERM);
+      for (int k = 0; k < 50 && ::waitpid(pid, &status, WNOHANG) == 0; ++k) ::usleep(100000);
+      if (::waitpid(pid, &status, WNOHANG) == 0) {
+        ::kill(-pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+      }
+      throw std::runtime_error("interrupted: LIGGGHTS (mpirun process group " + std::to_string(pid) + ") stopped");
+    }
+    ::usleep(50000);
   }
   ProcessResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
