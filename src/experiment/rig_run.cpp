@@ -90,6 +90,44 @@ static std::size_t count_below(const dem::Particles& p, double z) {
   return n;
 }
 
+void write_rig_summary_fields(nlohmann::json& j, const Experiment& e, const RigOutcome& out,
+                              const dem::TimeStepReport& ts) {
+  j["parameters"] = {{"mu_s", e.particle_material.friction},
+                     {"mu_r", e.particle_material.rolling_friction},
+                     {"restitution", e.particle_material.restitution},
+                     {"wall_restitution", e.wall_material.restitution},
+                     {"wall_friction", e.wall_material.friction},
+                     {"wall_rolling_friction", e.wall_rolling_from_particle ? e.particle_material.rolling_friction
+                                                                            : e.wall_material.rolling_friction},
+                     {"youngs_modulus_Pa", e.particle_material.youngs_modulus},
+                     {"poisson_ratio", e.particle_material.poisson_ratio},
+                     {"dt_s", e.numerics.dt}};
+  j["time_step"] = {{"dt_s", e.numerics.dt},
+                    {"rayleigh_time_s", ts.rayleigh},
+                    {"hertz_time_s", ts.hertz},
+                    {"hertz_impact_speed_m_s", ts.impact_speed},
+                    {"fraction_of_rayleigh", ts.fraction_rayleigh()}};
+  j["seed"] = e.seed;
+  j["threads"] = e.threads;
+  j["charge"] = {{"mass_kg", e.feed.charge_mass},
+                 {"particles", e.charge_particles()},
+                 {"particle_mass_kg", e.particle.mass()},
+                 {"inserted_mass_kg", out.inserted_mass_kg},
+                 {"mass_rate_kg_s", e.feed.mass_rate},
+                 {"batch_period_s", e.feed.batch_period},
+                 {"fill_time_s", out.fill_time_s}};
+  j["phases"] = nlohmann::json::array();
+  for (const auto& r : out.phases) j["phases"].push_back(r.to_json());
+  j["accounting"] = out.accounting.to_json();
+  j["middle_mass_kg"] = out.middle_mass_kg;
+  j["bottom_mass_kg"] = out.bottom_mass_kg;
+  j["gate_open_time_s"] = out.gate_open_time_s;
+  j["discharge_time_s"] = out.discharge_time_s;
+  j["discharge_flow_end_s"] = out.flow_end_time_s;
+  j["angles"] = out.angles ? *out.angles : nlohmann::json(nullptr);
+  j["settled_angles"] = out.settled_angles ? *out.settled_angles : nlohmann::json(nullptr);
+}
+
 RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
@@ -226,40 +264,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   j["cargoslip_version"] = version();
   j["experiment"] = {{"name", e.name}, {"kind", e.kind}, {"file", e0.source.string()}};
   j["status"] = out.status;
-  j["parameters"] = {{"mu_s", e.particle_material.friction},
-                     {"mu_r", e.particle_material.rolling_friction},
-                     {"restitution", e.particle_material.restitution},
-                     {"wall_restitution", e.wall_material.restitution},
-                     {"wall_friction", e.wall_material.friction},
-                     {"wall_rolling_friction", e.wall_rolling_from_particle ? e.particle_material.rolling_friction
-                                                                            : e.wall_material.rolling_friction},
-                     {"youngs_modulus_Pa", e.particle_material.youngs_modulus},
-                     {"poisson_ratio", e.particle_material.poisson_ratio},
-                     {"dt_s", e.numerics.dt}};
-  j["time_step"] = {{"dt_s", e.numerics.dt},
-                    {"rayleigh_time_s", sc.time_step.rayleigh},
-                    {"hertz_time_s", sc.time_step.hertz},
-                    {"hertz_impact_speed_m_s", sc.time_step.impact_speed},
-                    {"fraction_of_rayleigh", sc.time_step.fraction_rayleigh()}};
-  j["seed"] = e.seed;
-  j["threads"] = e.threads;
-  j["charge"] = {{"mass_kg", e.feed.charge_mass},
-                 {"particles", e.charge_particles()},
-                 {"particle_mass_kg", e.particle.mass()},
-                 {"inserted_mass_kg", out.inserted_mass_kg},
-                 {"mass_rate_kg_s", e.feed.mass_rate},
-                 {"batch_period_s", e.feed.batch_period},
-                 {"fill_time_s", out.fill_time_s}};
-  j["phases"] = nlohmann::json::array();
-  for (const auto& r : out.phases) j["phases"].push_back(r.to_json());
-  j["accounting"] = out.accounting.to_json();
-  j["middle_mass_kg"] = out.middle_mass_kg;
-  j["bottom_mass_kg"] = out.bottom_mass_kg;
-  j["gate_open_time_s"] = out.gate_open_time_s;
-  j["discharge_time_s"] = out.discharge_time_s;
-  j["discharge_flow_end_s"] = out.flow_end_time_s;
-  j["angles"] = out.angles ? *out.angles : nlohmann::json(nullptr);
-  j["settled_angles"] = out.settled_angles ? *out.settled_angles : nlohmann::json(nullptr);
+  write_rig_summary_fields(j, e, out, sc.time_step);
   j["wall_seconds"] = out.wall_seconds;
   // Process CPU time (all threads): on a shared machine wall time depends on the load.
   j["cpu_seconds"] = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;

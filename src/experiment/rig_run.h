@@ -67,6 +67,12 @@ struct RigOutcome {
 /// Apply overrides to an experiment (its fields and its table, so experiment.toml shows them).
 Experiment with_overrides(const Experiment& e, const RigOverrides& o);
 
+/// The summary.json fields both engines write alike: parameters, time step, seed, threads, charge,
+/// phases, accounting, chamber masses, gate and discharge times, angles (rig runs of our engine and
+/// of LIGGGHTS).
+void write_rig_summary_fields(nlohmann::json& j, const Experiment& e, const RigOutcome& out,
+                              const dem::TimeStepReport& time_step);
+
 /// Run the rig. InputError for bad input (nothing half-written is left in out_dir).
 RigOutcome run_rig(const Experiment& e, const RigOverrides& o, const RunOptions& opt);
 
