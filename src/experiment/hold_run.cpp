@@ -60,18 +60,7 @@ Scenario build_hold_scenario(const HoldExperiment& h, int threads, std::shared_p
   g.motion.angle = [roll_start, prof](double t) { return prof.angle(t - *roll_start); };
   g.motion.angular_rate = [roll_start, prof](double t) { return prof.rate(t - *roll_start); };
   sc.wall_groups["hold"] = sc.sim->add_wall_group(g);
-  dem::TimeStepReport r;
-  r.dt = s.dt;
-  r.rayleigh = dem::rayleigh_time(e.particle.radius(), e.particle.density, e.particle_material.youngs_modulus,
-                                  e.particle_material.poisson_ratio);
-  r.impact_speed = 7.0;
-  r.hertz = dem::hertz_contact_time(e.particle.radius(), e.particle.density, e.particle_material.youngs_modulus,
-                                    e.particle_material.poisson_ratio, r.impact_speed);
-  if (!s.allow_unsafe_dt)
-    require(r.fraction_rayleigh() <= s.max_dt_fraction, "numerics.dt", s.dt,
-            "exceeds " + std::to_string(s.max_dt_fraction) + " of the Rayleigh time " + std::to_string(r.rayleigh) +
-                " s (set numerics.allow_unsafe_dt = true to force it)");
-  sc.time_step = r;
+  sc.time_step = checked_time_step(e, s);
   return sc;
 }
 

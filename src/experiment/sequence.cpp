@@ -46,6 +46,21 @@ std::int64_t steps_in(double interval, double dt) {
   return std::max<std::int64_t>(1, std::llround(interval / dt));
 }
 
+dem::TimeStepReport checked_time_step(const Experiment& e, const dem::Settings& s) {
+  dem::TimeStepReport r;
+  r.dt = s.dt;
+  r.rayleigh = dem::rayleigh_time(e.particle.radius(), e.particle.density, e.particle_material.youngs_modulus,
+                                  e.particle_material.poisson_ratio);
+  r.impact_speed = 7.0;
+  r.hertz = dem::hertz_contact_time(e.particle.radius(), e.particle.density, e.particle_material.youngs_modulus,
+                                    e.particle_material.poisson_ratio, r.impact_speed);
+  if (!s.allow_unsafe_dt)
+    require(r.fraction_rayleigh() <= s.max_dt_fraction, "numerics.dt", s.dt,
+            "exceeds " + std::to_string(s.max_dt_fraction) + " of the Rayleigh time " + std::to_string(r.rayleigh) +
+                " s (set numerics.allow_unsafe_dt = true to force it)");
+  return r;
+}
+
 Scenario build_scenario(const Experiment& e, int threads) {
   dem::Settings s;
   s.dt = e.numerics.dt;
@@ -69,18 +84,7 @@ Scenario build_scenario(const Experiment& e, int threads) {
   sc.wall_groups["gate"] = sc.sim->add_wall_group(walls.gate);
   // The stability check needs a particle size: the engine checks the smallest present, so
   // check against the experiment's particle directly.
-  dem::TimeStepReport r;
-  r.dt = s.dt;
-  r.rayleigh = dem::rayleigh_time(e.particle.radius(), e.particle.density, e.particle_material.youngs_modulus,
-                                  e.particle_material.poisson_ratio);
-  r.impact_speed = 7.0;
-  r.hertz = dem::hertz_contact_time(e.particle.radius(), e.particle.density, e.particle_material.youngs_modulus,
-                                    e.particle_material.poisson_ratio, r.impact_speed);
-  if (!s.allow_unsafe_dt)
-    require(r.fraction_rayleigh() <= s.max_dt_fraction, "numerics.dt", s.dt,
-            "exceeds " + std::to_string(s.max_dt_fraction) + " of the Rayleigh time " + std::to_string(r.rayleigh) +
-                " s (set numerics.allow_unsafe_dt = true to force it)");
-  sc.time_step = r;
+  sc.time_step = checked_time_step(e, s);
   return sc;
 }
 

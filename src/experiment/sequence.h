@@ -44,6 +44,12 @@ struct Scenario {
   dem::TimeStepReport time_step;
 };
 
+/// The time-step report for the experiment's particle (Rayleigh time, Hertz contact time at a
+/// 7 m/s impact), checked against numerics' safe fraction of the Rayleigh time (InputError naming
+/// numerics.dt unless numerics.allow_unsafe_dt). The engine checks the smallest particle present;
+/// this checks the experiment's particle before any is inserted.
+dem::TimeStepReport checked_time_step(const Experiment& e, const dem::Settings& s);
+
 /// Engine settings, materials (particle-wall pair from the wall material) and the rig's walls.
 Scenario build_scenario(const Experiment& e, int threads);
 
