@@ -251,17 +251,7 @@ void finish_hold_run(HoldOutcome& out, const analysis::SlipMonitor& monitor, con
   if (!rec.engine.is_null()) j["engine"] = rec.engine;
   j["case"] = h.describe_case();
   j["status"] = out.status;
-  j["parameters"] = {{"mu_s", e.particle_material.friction},
-                     {"mu_r", e.particle_material.rolling_friction},
-                     {"restitution", e.particle_material.restitution},
-                     {"wall_friction", e.wall_material.friction},
-                     {"wall_rolling_friction", e.wall_rolling_from_particle ? e.particle_material.rolling_friction
-                                                                            : e.wall_material.rolling_friction},
-                     {"youngs_modulus_Pa", e.particle_material.youngs_modulus},
-                     {"poisson_ratio", e.particle_material.poisson_ratio},
-                     {"density_kg_m3", e.particle.density},
-                     {"diameter_m", e.particle.diameter},
-                     {"dt_s", e.numerics.dt}};
+  j["parameters"] = run_parameters_json(e);
   j["material"] = opt.material.is_null() ? nlohmann::json("experiment file") : opt.material;
   j["time_step"] = {{"dt_s", e.numerics.dt},
                     {"rayleigh_time_s", rec.time_step.rayleigh},

@@ -92,16 +92,7 @@ static std::size_t count_below(const dem::Particles& p, double z) {
 
 void write_rig_summary_fields(nlohmann::json& j, const Experiment& e, const RigOutcome& out,
                               const dem::TimeStepReport& ts) {
-  j["parameters"] = {{"mu_s", e.particle_material.friction},
-                     {"mu_r", e.particle_material.rolling_friction},
-                     {"restitution", e.particle_material.restitution},
-                     {"wall_restitution", e.wall_material.restitution},
-                     {"wall_friction", e.wall_material.friction},
-                     {"wall_rolling_friction", e.wall_rolling_from_particle ? e.particle_material.rolling_friction
-                                                                            : e.wall_material.rolling_friction},
-                     {"youngs_modulus_Pa", e.particle_material.youngs_modulus},
-                     {"poisson_ratio", e.particle_material.poisson_ratio},
-                     {"dt_s", e.numerics.dt}};
+  j["parameters"] = run_parameters_json(e);
   j["time_step"] = {{"dt_s", e.numerics.dt},
                     {"rayleigh_time_s", ts.rayleigh},
                     {"hertz_time_s", ts.hertz},

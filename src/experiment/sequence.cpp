@@ -46,6 +46,21 @@ std::int64_t steps_in(double interval, double dt) {
   return std::max<std::int64_t>(1, std::llround(interval / dt));
 }
 
+nlohmann::json run_parameters_json(const Experiment& e) {
+  return {{"mu_s", e.particle_material.friction},
+          {"mu_r", e.particle_material.rolling_friction},
+          {"restitution", e.particle_material.restitution},
+          {"wall_restitution", e.wall_material.restitution},
+          {"wall_friction", e.wall_material.friction},
+          {"wall_rolling_friction",
+           e.wall_rolling_from_particle ? e.particle_material.rolling_friction : e.wall_material.rolling_friction},
+          {"youngs_modulus_Pa", e.particle_material.youngs_modulus},
+          {"poisson_ratio", e.particle_material.poisson_ratio},
+          {"density_kg_m3", e.particle.density},
+          {"diameter_m", e.particle.diameter},
+          {"dt_s", e.numerics.dt}};
+}
+
 dem::TimeStepReport checked_time_step(const Experiment& e, const dem::Settings& s) {
   dem::TimeStepReport r;
   r.dt = s.dt;

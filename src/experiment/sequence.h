@@ -44,6 +44,10 @@ struct Scenario {
   dem::TimeStepReport time_step;
 };
 
+/// summary.json's "parameters": the material and numerics a run used (friction, rolling friction,
+/// restitution, wall friction and rolling friction, Y, nu, particle density and diameter, dt).
+nlohmann::json run_parameters_json(const Experiment& e);
+
 /// The time-step report for the experiment's particle (Rayleigh time, Hertz contact time at a
 /// 7 m/s impact), checked against numerics' safe fraction of the Rayleigh time (InputError naming
 /// numerics.dt unless numerics.allow_unsafe_dt). The engine checks the smallest particle present;
