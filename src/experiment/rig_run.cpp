@@ -56,13 +56,12 @@ Experiment with_overrides(const Experiment& e, const RigOverrides& o) {
   return x;
 }
 
-static Accounting account(const Experiment& e, const dem::Simulation& sim, std::int64_t inserted, double& middle_mass,
-                          double& bottom_mass) {
+Accounting account_rig(const Experiment& e, const dem::Particles& p, std::int64_t inserted, std::int64_t lost,
+                       double& middle_mass, double& bottom_mass) {
   Accounting a;
   a.inserted = inserted;
-  a.lost = sim.lost();
+  a.lost = lost;
   middle_mass = bottom_mass = 0;
-  const auto& p = sim.particles();
   for (std::size_t i = 0; i < p.size(); ++i) {
     switch (geometry::classify(e.rig, p.x[i])) {
       case geometry::RigRegion::bottom_chamber:
@@ -241,7 +240,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   // Measure.
   const std::int64_t inserted = restart ? static_cast<std::int64_t>(e.charge_particles())
                                         : static_cast<std::int64_t>(feed.inserted());
-  out.accounting = account(e, sim, inserted, out.middle_mass_kg, out.bottom_mass_kg);
+  out.accounting = account_rig(e, sim.particles(), inserted, sim.lost(), out.middle_mass_kg, out.bottom_mass_kg);
   out.inserted_mass_kg = static_cast<double>(inserted) * e.particle.mass();
   if (out.status == "ok" && (!out.accounting.balanced() || out.accounting.lost > 0 || out.accounting.out_of_bounds > 0))
     out.status = "particles_unaccounted";

@@ -67,6 +67,11 @@ struct RigOutcome {
 /// Apply overrides to an experiment (its fields and its table, so experiment.toml shows them).
 Experiment with_overrides(const Experiment& e, const RigOverrides& o);
 
+/// Where the particles ended (bottom chamber, middle chamber, above, outside) with the chambers'
+/// masses: the accounting both engines report.
+Accounting account_rig(const Experiment& e, const dem::Particles& p, std::int64_t inserted, std::int64_t lost,
+                       double& middle_mass, double& bottom_mass);
+
 /// The summary.json fields both engines write alike: parameters, time step, seed, threads, charge,
 /// phases, accounting, chamber masses, gate and discharge times, angles (rig runs of our engine and
 /// of LIGGGHTS).

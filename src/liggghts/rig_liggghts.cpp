@@ -118,27 +118,10 @@ RigOutcome run_rig_liggghts(const Experiment& e0, const RigOverrides& o, const R
   }
 
   // Measure, exactly as for our engine.
-  Accounting& a = out.accounting;
-  a.inserted = inserted;
-  a.lost = inserted - static_cast<std::int64_t>(final_particles.size());
-  for (std::size_t i = 0; i < final_particles.size(); ++i) {
-    switch (geometry::classify(e.rig, final_particles.x[i])) {
-      case geometry::RigRegion::bottom_chamber:
-        ++a.bottom_chamber;
-        out.bottom_mass_kg += final_particles.mass[i];
-        break;
-      case geometry::RigRegion::middle_chamber:
-        ++a.middle_chamber;
-        out.middle_mass_kg += final_particles.mass[i];
-        break;
-      case geometry::RigRegion::above:
-        ++a.above;
-        break;
-      case geometry::RigRegion::outside:
-        ++a.out_of_bounds;
-        break;
-    }
-  }
+  out.accounting = account_rig(e, final_particles, inserted,
+                               inserted - static_cast<std::int64_t>(final_particles.size()), out.middle_mass_kg,
+                               out.bottom_mass_kg);
+  const Accounting& a = out.accounting;
   out.inserted_mass_kg = double(inserted) * e.particle.mass();
   if (out.status == "ok" && inserted != static_cast<std::int64_t>(e.charge_particles())) out.status = "fill_incomplete";
   if (out.status == "ok" && (!a.balanced() || a.lost > 0 || a.out_of_bounds > 0)) out.status = "particles_unaccounted";
