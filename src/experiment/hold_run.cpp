@@ -30,24 +30,8 @@ HoldExperiment with_overrides(const HoldExperiment& e, const RigOverrides& o) {
 
 Scenario build_hold_scenario(const HoldExperiment& h, int threads, std::shared_ptr<double> roll_start) {
   const Experiment& e = h.base;
-  dem::Settings s;
-  s.dt = e.numerics.dt;
-  s.gravity = e.numerics.gravity;  // fixed in the world frame
-  s.domain_lo = e.domain.lo;
-  s.domain_hi = e.domain.hi;
-  s.skin = e.numerics.skin;
-  s.threads = threads;
-  s.allow_unsafe_dt = e.numerics.allow_unsafe_dt;
-  s.periodic = {false, h.periodic(), false};
-  dem::MaterialTable mats;
-  Scenario sc;
-  sc.particle_material = mats.add(e.particle_material);
-  sc.wall_material = mats.add(e.wall_material);
-  const double wall_mu_r =
-      e.wall_rolling_from_particle ? e.particle_material.rolling_friction : e.wall_material.rolling_friction;
-  mats.set_pair(sc.particle_material, sc.wall_material, e.wall_material.restitution, e.wall_material.friction,
-                wall_mu_r);
-  sc.sim = std::make_unique<dem::Simulation>(s, mats);
+  // Gravity is fixed in the world frame; the hold's walls rotate.
+  Scenario sc = engine_scenario(e, threads, {false, h.periodic(), false});
   const double margin = e.particle.diameter;
   dem::WallGroup g = geometry::build_hold_walls(h.geometry, sc.wall_material, e.domain.lo.y() - margin,
                                                 e.domain.hi.y() + margin);
@@ -60,7 +44,6 @@ Scenario build_hold_scenario(const HoldExperiment& h, int threads, std::shared_p
   g.motion.angle = [roll_start, prof](double t) { return prof.angle(t - *roll_start); };
   g.motion.angular_rate = [roll_start, prof](double t) { return prof.rate(t - *roll_start); };
   sc.wall_groups["hold"] = sc.sim->add_wall_group(g);
-  sc.time_step = checked_time_step(e, s);
   return sc;
 }
 

@@ -76,7 +76,7 @@ dem::TimeStepReport checked_time_step(const Experiment& e, const dem::Settings& 
   return r;
 }
 
-Scenario build_scenario(const Experiment& e, int threads) {
+Scenario engine_scenario(const Experiment& e, int threads, std::array<bool, 3> periodic) {
   dem::Settings s;
   s.dt = e.numerics.dt;
   s.gravity = e.numerics.gravity;
@@ -85,6 +85,7 @@ Scenario build_scenario(const Experiment& e, int threads) {
   s.skin = e.numerics.skin;
   s.threads = threads;
   s.allow_unsafe_dt = e.numerics.allow_unsafe_dt;
+  s.periodic = periodic;
   dem::MaterialTable mats;
   Scenario sc;
   sc.particle_material = mats.add(e.particle_material);
@@ -94,12 +95,15 @@ Scenario build_scenario(const Experiment& e, int threads) {
   mats.set_pair(sc.particle_material, sc.wall_material, e.wall_material.restitution, e.wall_material.friction,
                 wall_mu_r);
   sc.sim = std::make_unique<dem::Simulation>(s, mats);
+  sc.time_step = checked_time_step(e, s);
+  return sc;
+}
+
+Scenario build_scenario(const Experiment& e, int threads) {
+  Scenario sc = engine_scenario(e, threads, {false, false, false});
   auto walls = geometry::build_rig_walls(e.rig, sc.wall_material);
   sc.wall_groups["walls"] = sc.sim->add_wall_group(walls.walls);
   sc.wall_groups["gate"] = sc.sim->add_wall_group(walls.gate);
-  // The stability check needs a particle size: the engine checks the smallest present, so
-  // check against the experiment's particle directly.
-  sc.time_step = checked_time_step(e, s);
   return sc;
 }
 

@@ -9,6 +9,8 @@
 #include <memory>
 #include <string>
 
+#include <array>
+
 #include <nlohmann/json.hpp>
 
 #include "common/progress.h"
@@ -53,6 +55,11 @@ nlohmann::json run_parameters_json(const Experiment& e);
 /// numerics.dt unless numerics.allow_unsafe_dt). The engine checks the smallest particle present;
 /// this checks the experiment's particle before any is inserted.
 dem::TimeStepReport checked_time_step(const Experiment& e, const dem::Settings& s);
+
+/// The engine and its two materials (particle, wall; the particle-wall pair as the experiment
+/// gives it) for an experiment, with no walls yet, its time step checked (checked_time_step).
+/// The rig and the hold add their walls.
+Scenario engine_scenario(const Experiment& e, int threads, std::array<bool, 3> periodic);
 
 /// Engine settings, materials (particle-wall pair from the wall material) and the rig's walls.
 Scenario build_scenario(const Experiment& e, int threads);
