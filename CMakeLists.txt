@@ -8,10 +8,14 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
-option(CARGOSLIP_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
-if(CARGOSLIP_NATIVE)
-  add_compile_options(-march=native)
-endif()
+# The DEM engine (src/dem: the contact and integration loops) is compiled for the build
+# machine's CPU by default: on this project's machines (x86-64 with AVX-512) it is 10-20 % faster
+# (results/benchmarks.md). Only the engine library: the rest, which shares Eigen types with the
+# Ceres and HDF5 libraries built for generic x86-64, keeps the generic flags (Eigen's alignment
+# must agree across that boundary). A build is bit-reproducible on its own; two builds with
+# different flags agree only to rounding (FMA contraction). -DCARGOSLIP_NATIVE=OFF for a binary
+# that runs on any x86-64 machine.
+option(CARGOSLIP_NATIVE "Compile the DEM engine for the build machine's CPU (-march=native)" ON)
 
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED)

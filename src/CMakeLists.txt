@@ -15,6 +15,13 @@ target_compile_definitions(cs_common PUBLIC
   CARGOSLIP_SCRIPTS_DIR="${CARGOSLIP_SCRIPTS_DIR}"
   CARGOSLIP_SOURCE_DIR="${CARGOSLIP_SOURCE_DIR}")
 cs_library(cs_dem dem cs_common Eigen3::Eigen OpenMP::OpenMP_CXX)
+if(CARGOSLIP_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native CARGOSLIP_HAS_MARCH_NATIVE)
+  if(CARGOSLIP_HAS_MARCH_NATIVE)
+    target_compile_options(cs_dem PRIVATE -march=native)
+  endif()
+endif()
 cs_library(cs_io io cs_dem hdf5::hdf5 hdf5::hdf5_cpp)
 cs_library(cs_geometry geometry cs_dem cs_io)
 cs_library(cs_theory theory cs_common)

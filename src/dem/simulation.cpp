@@ -181,9 +181,12 @@ void Simulation::update_walls(double t) {
       W.planes[k].normal = W.R * G.planes[k].normal;
     }
     W.triangles.resize(G.triangles.size());
+    W.normals.resize(G.triangles.size());
     for (std::size_t k = 0; k < G.triangles.size(); ++k) {
       const WallTriangle& T = G.triangles[k];
-      W.triangles[k] = {tf(T.a), tf(T.b), tf(T.c), T.surface};
+      WallTriangle& Tw = W.triangles[k];
+      Tw = {tf(T.a), tf(T.b), tf(T.c), T.surface};
+      W.normals[k] = (Tw.b - Tw.a).cross(Tw.c - Tw.a).normalized();
     }
   }
 }
@@ -424,6 +427,7 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
       pair_i_.resize(chunk_pairs[nth]);
       pair_j_.resize(chunk_pairs[nth]);
       pair_h_.resize(chunk_pairs[nth]);
+      pair_live_.resize(chunk_pairs[nth]);
       wcand_.resize(chunk_walls[nth]);
     }
     std::copy(J.begin(), J.end(), pair_j_.begin() + chunk_pairs[t]);
@@ -461,9 +465,12 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
         }
       }
       pair_h_[k] = h;
+      pair_live_[k] = !(h.shear.isZero(0) && h.roll.isZero(0));
     }
   }
   // Per-thread force and torque accumulators (sized here, never in the hot loop).
+  thread_maxd2_.assign(T, 0.0);
+  thread_out_.assign(T, 0);
   acc_f_.resize(T);
   acc_t_.resize(T);
   for (int q = 0; q < T; ++q) {
@@ -537,10 +544,68 @@ void Simulation::balance_threads(const std::vector<Vec3>& xs) {
     return minimum_image(xs[i] - xs[j]).squaredNorm() < rs * rs ? 6.0 : 1.0;
   });
   split(part_split_, n, [&](std::size_t i) { return 1.0 + 4.0 * (wrow_[i + 1] - wrow_[i]); });
+  // The particles each thread's pairs touch (rows ascend, so the first is its first row's i).
+  acc_lo_.assign(T, 0);
+  acc_hi_.assign(T, 0);
+  for (int t = 0; t < T; ++t) {
+    const std::size_t k_lo = pair_split_[t], k_hi = pair_split_[t + 1];
+    if (k_lo >= k_hi) continue;
+    std::uint32_t hi = 0;
+    for (std::size_t k = k_lo; k < k_hi; ++k) hi = std::max(hi, pair_j_[k]);
+    acc_lo_[t] = pair_i_[k_lo];
+    acc_hi_[t] = static_cast<std::size_t>(hi) + 1;
+  }
+  used_lo_.assign(T, 0);
+  used_hi_.assign(T, 0);
 }
 
 // ---------------------------------------------------------------- forces
-void Simulation::compute_forces() {
+template <bool Periodic>
+[[gnu::always_inline]] inline void Simulation::kick_drift_one(std::size_t i, int kicks, double& maxd2, bool& out) {
+  // Velocity Verlet (LIGGGHTS' nve/sphere): v += dt/2 F/m, omega += dt/2 T/I (once to close the
+  // last step, once more to open this one: the same two additions as two passes, so the same
+  // bits), then x += dt v.
+  const double dt = settings_.dt;
+  Vec3* const px = p_.x.data();
+  Vec3* const pv = p_.v.data();
+  Vec3* const pw = p_.omega.data();
+  const Vec3 f = p_.f[i], t = p_.torque[i];
+  const double hm = 0.5 * dt * p_.inv_mass[i], hI = 0.5 * dt * p_.inv_inertia[i];
+  Vec3 v = pv[i], w = pw[i];
+  for (int k = 0; k < kicks; ++k) {
+    v += hm * f;
+    w += hI * t;
+  }
+  pv[i] = v;
+  pw[i] = w;
+  Vec3 x = px[i] + dt * v;
+  if constexpr (!Periodic) {
+    maxd2 = std::max(maxd2, (x - x0_[i]).squaredNorm());
+    out |= (x.array() < settings_.domain_lo.array()).any() || (x.array() > settings_.domain_hi.array()).any();
+  } else {
+    wrap(x);
+    maxd2 = std::max(maxd2, minimum_image(x - x0_[i]).squaredNorm());
+    for (int a = 0; a < 3; ++a)
+      out |= !settings_.periodic[a] && (x[a] < settings_.domain_lo[a] || x[a] > settings_.domain_hi[a]);
+  }
+  px[i] = x;
+}
+
+void Simulation::kick_drift() {
+  const std::size_t n = p_.size();
+  const bool periodic = settings_.periodic[0] || settings_.periodic[1] || settings_.periodic[2];
+  double maxd2 = 0;
+  bool out = false;
+#pragma omp parallel for schedule(static) num_threads(nt_) reduction(max : maxd2) reduction(|| : out)
+  for (std::size_t i = 0; i < n; ++i) {
+    if (periodic) kick_drift_one<true>(i, 1, maxd2, out);
+    else kick_drift_one<false>(i, 1, maxd2, out);
+  }
+  drift_maxd2_ = maxd2;
+  drift_out_ = out;
+}
+
+void Simulation::compute_forces(AfterForces after) {
   const std::size_t n = p_.size();
   const std::size_t np = pair_j_.size();
   const double dt = settings_.dt;
@@ -555,6 +620,8 @@ void Simulation::compute_forces() {
   const double* mass = p_.mass.data();
   const std::int32_t* mat = p_.material.data();
 
+  std::fill(thread_maxd2_.begin(), thread_maxd2_.end(), 0.0);  // (a thread OpenMP does not start
+  std::fill(thread_out_.begin(), thread_out_.end(), 0);         //  leaves its entry at zero)
 #pragma omp parallel num_threads(nt_)
   {
     // Each thread accumulates its static share of the pairs into its own arrays (no locks, no
@@ -566,8 +633,13 @@ void Simulation::compute_forces() {
                           pair_split_.back() == np && part_split_.back() == n;
     Vec3* F = acc_f_[t].data();
     Vec3* M = acc_t_[t].data();
-    std::fill(acc_f_[t].begin(), acc_f_[t].end(), Vec3::Zero());
-    std::fill(acc_t_[t].begin(), acc_t_[t].end(), Vec3::Zero());
+    // Only the particles this thread's pairs touch, [acc_lo_, acc_hi_), are zeroed and summed:
+    // with particles sorted by cell a thread's pairs reach little beyond its own rows.
+    const std::size_t a_lo = balanced ? acc_lo_[t] : 0, a_hi = balanced ? acc_hi_[t] : n;
+    used_lo_[t] = a_lo;
+    used_hi_[t] = a_hi;
+    std::fill(F + a_lo, F + a_hi, Vec3::Zero());
+    std::fill(M + a_lo, M + a_hi, Vec3::Zero());
     const std::size_t k_lo = balanced ? pair_split_[t] : np * t / nth;
     const std::size_t k_hi = balanced ? pair_split_[t + 1] : np * (t + 1) / nth;
     for (std::size_t k = k_lo; k < k_hi; ++k) {
@@ -577,9 +649,14 @@ void Simulation::compute_forces() {
       const double rs = rad[i] + rad[j];
       const double r2 = d.squaredNorm();
       if (r2 >= rs * rs) {
-        pair_h_[k].reset();
+        // Separated: the history is dropped (written only if there is one to drop).
+        if (pair_live_[k]) {
+          pair_h_[k].reset();
+          pair_live_[k] = 0;
+        }
         continue;
       }
+      pair_live_[k] = 1;
       const double r = std::sqrt(r2);
       ContactKinematics kin;
       kin.n = d / r;
@@ -599,10 +676,13 @@ void Simulation::compute_forces() {
 #pragma omp barrier
     const std::size_t i_lo = balanced ? part_split_[t] : n * t / nth;
     const std::size_t i_hi = balanced ? part_split_[t + 1] : n * (t + 1) / nth;
+    double maxd2 = 0;
+    bool out = false;
     for (std::size_t i = i_lo; i < i_hi; ++i) {
       Vec3 f = mass[i] * settings_.gravity;
       Vec3 tq = Vec3::Zero();
-      for (int q = 0; q < nt_; ++q) {
+      for (int q = 0; q < nth; ++q) {
+        if (i < used_lo_[q] || i >= used_hi_[q]) continue;
         f += acc_f_[q][i];
         tq += acc_t_[q][i];
       }
@@ -610,6 +690,29 @@ void Simulation::compute_forces() {
       p_.torque[i] = tq;
       if (wrow_[i + 1] > wrow_[i]) compute_wall_contacts(i);
       else if (wslots_[i][0].key >= 0) wslots_[i] = {};
+    }
+    // The forces of this thread's particles are complete and no other thread reads their state
+    // from here on: integrate them in the same parallel region (their data still in cache).
+    if (after == AfterForces::kCloseKick) {
+      for (std::size_t i = i_lo; i < i_hi; ++i) {
+        p_.v[i] += (0.5 * dt * p_.inv_mass[i]) * p_.f[i];
+        p_.omega[i] += (0.5 * dt * p_.inv_inertia[i]) * p_.torque[i];
+      }
+    } else if (after == AfterForces::kKickDrift) {
+      if (periodic)
+        for (std::size_t i = i_lo; i < i_hi; ++i) kick_drift_one<true>(i, 2, maxd2, out);
+      else
+        for (std::size_t i = i_lo; i < i_hi; ++i) kick_drift_one<false>(i, 2, maxd2, out);
+    }
+    thread_maxd2_[t] = maxd2;
+    thread_out_[t] = out;
+  }
+  if (after == AfterForces::kKickDrift) {
+    drift_maxd2_ = 0;
+    drift_out_ = false;
+    for (int q = 0; q < nt_; ++q) {
+      drift_maxd2_ = std::max(drift_maxd2_, thread_maxd2_[q]);
+      drift_out_ = drift_out_ || thread_out_[q];
     }
   }
 }
@@ -684,45 +787,55 @@ void Simulation::compute_wall_contacts(std::size_t i) {
   constexpr int kMaxHits = 16;
   Hit hits[kMaxHits];
   int nh = 0;
-  // 1. Geometric contacts with the candidates (planes; triangles, face contacts first).
-  for (int pass = 0; pass < 2; ++pass)
-    for (std::uint32_t q = wrow_[i]; q < wrow_[i + 1]; ++q) {
-      const std::int64_t key = wcand_[q];
-      const int g = static_cast<int>(key >> 32), e = static_cast<int>(key & 0xffffffff);
-      const WorldGroup& W = world_[g];
-      const int npl = static_cast<int>(W.planes.size());
-      if (e < npl) {
-        if (pass != 0) continue;
-        const WallPlane& P = W.planes[e];
-        const double dist = (xi - P.point).dot(P.normal);
-        if (dist >= ri || nh >= kMaxHits) continue;
-        hits[nh++] = {key, g, -1 - e, xi - dist * P.normal, P.normal, ri - dist, true, -1};
-        continue;
-      }
-      const WallTriangle& Tr = W.triangles[e - npl];
-      const Vec3 cp = closest_point_on_triangle(xi, Tr.a, Tr.b, Tr.c);
-      const Vec3 dvec = xi - cp;
-      const double d2 = dvec.squaredNorm();
-      if (d2 >= ri * ri || d2 == 0.0) continue;
-      // Face contact: the closest point lies strictly inside the triangle (normal along the face normal).
-      const Vec3 fn = (Tr.b - Tr.a).cross(Tr.c - Tr.a).normalized();
-      const double dist = std::sqrt(d2);
-      const bool face = std::fabs(std::fabs(dvec.dot(fn)) - dist) <= 1e-9 * ri;
-      if ((pass == 0) != face) continue;
-      {
-        // A contact whose point lies on a triangle of the same surface already accepted (faces
-        // first) is the same contact seen from a neighbouring triangle: skip it.
-        bool covered = false;
-        for (int h = 0; h < nh && !covered; ++h) {
-          if (hits[h].group != g || hits[h].surface != Tr.surface || hits[h].tri < 0) continue;
-          const WallTriangle& O = W.triangles[hits[h].tri];
-          covered = (closest_point_on_triangle(cp, O.a, O.b, O.c) - cp).squaredNorm() <= 1e-18 + 1e-12 * ri * ri;
-        }
-        if (covered) continue;
-      }
-      if (nh >= kMaxHits) continue;
-      hits[nh++] = {key, g, Tr.surface, cp, dvec / dist, ri - dist, face, e - npl};
+  // 1. Geometric contacts with the candidates: planes and triangle face contacts in candidate
+  //    order, then the triangles' edge and vertex contacts (each closest point computed once).
+  struct Near {
+    std::int64_t key;
+    int g, tri;
+    Vec3 cp, dvec;
+    double dist;
+  };
+  Near edge[kMaxHits];
+  int nedge = 0;
+  auto accept_triangle = [&](const Near& c, bool face) {
+    const WorldGroup& W = world_[c.g];
+    const WallTriangle& Tr = W.triangles[c.tri];
+    // A contact whose point lies on a triangle of the same surface already accepted (faces
+    // first) is the same contact seen from a neighbouring triangle: skip it.
+    for (int h = 0; h < nh; ++h) {
+      if (hits[h].group != c.g || hits[h].surface != Tr.surface || hits[h].tri < 0) continue;
+      const WallTriangle& O = W.triangles[hits[h].tri];
+      if ((closest_point_on_triangle(c.cp, O.a, O.b, O.c) - c.cp).squaredNorm() <= 1e-18 + 1e-12 * ri * ri) return;
     }
+    if (nh >= kMaxHits) return;
+    hits[nh++] = {c.key, c.g, Tr.surface, c.cp, c.dvec / c.dist, ri - c.dist, face, c.tri};
+  };
+  for (std::uint32_t q = wrow_[i]; q < wrow_[i + 1]; ++q) {
+    const std::int64_t key = wcand_[q];
+    const int g = static_cast<int>(key >> 32), e = static_cast<int>(key & 0xffffffff);
+    const WorldGroup& W = world_[g];
+    const int npl = static_cast<int>(W.planes.size());
+    if (e < npl) {
+      const WallPlane& P = W.planes[e];
+      const double dist = (xi - P.point).dot(P.normal);
+      if (dist >= ri || nh >= kMaxHits) continue;
+      hits[nh++] = {key, g, -1 - e, xi - dist * P.normal, P.normal, ri - dist, true, -1};
+      continue;
+    }
+    const WallTriangle& Tr = W.triangles[e - npl];
+    const Vec3 cp = closest_point_on_triangle(xi, Tr.a, Tr.b, Tr.c);
+    const Vec3 dvec = xi - cp;
+    const double d2 = dvec.squaredNorm();
+    if (d2 >= ri * ri || d2 == 0.0) continue;
+    // Face contact: the closest point lies strictly inside the triangle (normal along the face
+    // normal, kept per triangle by update_walls).
+    const Vec3& fn = W.normals[e - npl];
+    const double dist = std::sqrt(d2);
+    const Near c{key, g, e - npl, cp, dvec, dist};
+    if (std::fabs(std::fabs(dvec.dot(fn)) - dist) <= 1e-9 * ri) accept_triangle(c, true);
+    else if (nedge < kMaxHits) edge[nedge++] = c;
+  }
+  for (int m = 0; m < nedge; ++m) accept_triangle(edge[m], false);
   // 2. Histories: same element; else inherit from a vanished contact of the same surface
   //    (a sphere rolling from one triangle onto its neighbour keeps its history).
   std::array<WallContact, kWallSlots>& slots = wslots_[i];
@@ -807,88 +920,42 @@ void Simulation::remove_out_of_domain() {
 }
 
 void Simulation::step(std::int64_t nsteps) {
+  if (nsteps <= 0) return;
   if (!dt_checked_ && !p_.empty()) {
     check_time_step();
     dt_checked_ = true;
   }
-  const double dt = settings_.dt;
-  bool kick_pending = false;
-  for (std::int64_t s = 0; s < nsteps; ++s) {
-    if (need_build_) {
-      update_walls(time_);
-      if (reconstruct_) {
-        // Reproduce the list of the saved run: built from the saved build positions,
-        // with the walls where they were then.
-        update_walls(wall_time_at_build_);
-        build_lists(x0_);
-        update_walls(time_);
-        reconstruct_ = false;
-        need_build_ = false;
-      } else {
-        rebuild();
-      }
-    }
-    if (!forces_valid_) {
-      compute_forces();
-      forces_valid_ = true;
-    }
-    const std::size_t n = p_.size();
-    double maxd2 = 0;
-    bool out = false;
-    const bool periodic = settings_.periodic[0] || settings_.periodic[1] || settings_.periodic[2];
-    const Vec3 lo = settings_.domain_lo, hi = settings_.domain_hi;
-    Vec3* px = p_.x.data();
-    Vec3* pv = p_.v.data();
-    Vec3* pw = p_.omega.data();
-    const Vec3* pf = p_.f.data();
-    const Vec3* pt = p_.torque.data();
-    const Vec3* x0 = x0_.data();
-    const double* im = p_.inv_mass.data();
-    const double* iI = p_.inv_inertia.data();
-    // Velocity Verlet. The closing half kick of the previous step (with the forces computed at
-    // its end) is done here, in the same pass as this step's opening half kick: the same two
-    // additions in the same order as two passes, so the same bits, in one parallel region fewer.
-    const int kicks = kick_pending ? 2 : 1;
-    if (!periodic) {
-#pragma omp parallel for schedule(static) num_threads(nt_) reduction(max : maxd2) reduction(|| : out)
-      for (std::size_t i = 0; i < n; ++i) {
-        for (int k = 0; k < kicks; ++k) {
-          pv[i] += (0.5 * dt * im[i]) * pf[i];
-          pw[i] += (0.5 * dt * iI[i]) * pt[i];
-        }
-        px[i] += dt * pv[i];
-        maxd2 = std::max(maxd2, (px[i] - x0[i]).squaredNorm());
-        out |= (px[i].array() < lo.array()).any() || (px[i].array() > hi.array()).any();
-      }
-    } else {
-#pragma omp parallel for schedule(static) num_threads(nt_) reduction(max : maxd2) reduction(|| : out)
-      for (std::size_t i = 0; i < n; ++i) {
-        for (int k = 0; k < kicks; ++k) {
-          pv[i] += (0.5 * dt * im[i]) * pf[i];
-          pw[i] += (0.5 * dt * iI[i]) * pt[i];
-        }
-        px[i] += dt * pv[i];
-        wrap(px[i]);
-        maxd2 = std::max(maxd2, minimum_image(px[i] - x0[i]).squaredNorm());
-        for (int a = 0; a < 3; ++a)
-          out |= !settings_.periodic[a] && (px[i][a] < lo[a] || px[i][a] > hi[a]);
-      }
-    }
-    time_ += dt;
+  if (need_build_) {
     update_walls(time_);
-    if (out) remove_out_of_domain();
-    const double maxd = std::sqrt(maxd2);
-    if (need_build_ || maxd > 0.5 * skin_ || maxd + max_wall_displacement(time_) > skin_) rebuild();
-    compute_forces();
-    ++step_;
-    kick_pending = s + 1 < nsteps;
-    if (!kick_pending) {
-#pragma omp parallel for schedule(static) num_threads(nt_)
-      for (std::size_t i = 0; i < p_.size(); ++i) {
-        p_.v[i] += (0.5 * dt * p_.inv_mass[i]) * p_.f[i];
-        p_.omega[i] += (0.5 * dt * p_.inv_inertia[i]) * p_.torque[i];
-      }
+    if (reconstruct_) {
+      // Reproduce the list of the saved run: built from the saved build positions,
+      // with the walls where they were then.
+      update_walls(wall_time_at_build_);
+      build_lists(x0_);
+      update_walls(time_);
+      reconstruct_ = false;
+      need_build_ = false;
+    } else {
+      rebuild();
     }
+  }
+  if (!forces_valid_) {
+    compute_forces();
+    forces_valid_ = true;
+  }
+  // Velocity Verlet, one step per force pass: the first step's opening half kick and drift are
+  // a pass of their own; after that every force pass ends, particle by particle, with the
+  // closing half kick of its step and the opening half kick and drift of the next (or, in the
+  // last step, the closing half kick alone).
+  kick_drift();
+  for (std::int64_t s = 0; s < nsteps; ++s) {
+    time_ += settings_.dt;
+    update_walls(time_);
+    if (drift_out_) remove_out_of_domain();
+    const double maxd = std::sqrt(drift_maxd2_);
+    if (need_build_ || maxd > 0.5 * skin_ || maxd + max_wall_displacement(time_) > skin_) rebuild();
+    compute_forces(s + 1 < nsteps ? AfterForces::kKickDrift : AfterForces::kCloseKick);
+    ++step_;
   }
 }
 
@@ -948,7 +1015,7 @@ std::size_t Simulation::bytes_per_particle(int threads) {
 std::size_t Simulation::bytes_per_pair() {
   // pair_i, pair_j, history, the previous build's j and history (kept for the transfer), and the
   // build's per-thread scratch j.
-  return 4 * sizeof(std::uint32_t) + 2 * sizeof(ContactHistory);
+  return 4 * sizeof(std::uint32_t) + 2 * sizeof(ContactHistory) + sizeof(std::uint8_t);
 }
 
 // ---------------------------------------------------------------- restart
@@ -990,6 +1057,7 @@ void Simulation::load_state(const EngineState& s) {
   row_.clear();
   pair_j_.clear();
   pair_h_.clear();
+  pair_live_.clear();
   wslots_.clear();
   pending_contacts_ = s.contacts;
   need_build_ = true;

@@ -133,6 +133,7 @@ class Simulation {
   struct WorldGroup {
     std::vector<WallPlane> planes;
     std::vector<WallTriangle> triangles;
+    std::vector<Vec3> normals;  // unit normal of each triangle
     Mat3 R = Mat3::Identity();
     Vec3 shift = Vec3::Zero();  // x_world = R (x0 - p) + p + translation
     Vec3 omega = Vec3::Zero(), vel = Vec3::Zero(), pivot = Vec3::Zero();
@@ -158,7 +159,18 @@ class Simulation {
   void rebuild(bool sort_allowed = true);
   void build_lists(const std::vector<Vec3>& xs);
   void balance_threads(const std::vector<Vec3>& xs);
-  void compute_forces();
+  /// What the force pass does with a particle once its force and torque are complete (the
+  /// particle's own state only, so it needs no second pass over memory and no extra barrier).
+  enum class AfterForces {
+    kNothing,    // forces only
+    kCloseKick,  // the closing half kick of velocity Verlet (the last step of a step() call)
+    kKickDrift,  // closing half kick, next step's opening half kick, drift
+  };
+  void compute_forces(AfterForces after = AfterForces::kNothing);
+  /// Opening half kick and drift of every particle (the first step of a step() call).
+  void kick_drift();
+  template <bool Periodic>
+  void kick_drift_one(std::size_t i, int kicks, double& maxd2, bool& out);
   void compute_wall_contacts(std::size_t i);
   double max_wall_displacement(double t) const;
   Vec3 minimum_image(Vec3 d) const;
@@ -182,6 +194,7 @@ class Simulation {
   std::vector<std::uint32_t> row_;             // pairs of i: [row_[i], row_[i+1])
   std::vector<std::uint32_t> pair_i_, pair_j_;
   std::vector<ContactHistory> pair_h_;
+  std::vector<std::uint8_t> pair_live_;        // 1 where pair_h_ may be non-zero
   std::vector<std::vector<Vec3>> acc_f_, acc_t_;  // per-thread force/torque accumulators
   // The previous build's lists (history transfer), kept so their memory is reused.
   std::vector<std::uint32_t> old_row_, old_j_;
@@ -191,6 +204,9 @@ class Simulation {
   // particle near a wall costs more than a pair or particle merely listed). A function of the
   // state and the thread count only, so the same thread count gives the same bits.
   std::vector<std::size_t> pair_split_, part_split_;
+  // The particle range each thread's pairs write ([acc_lo_, acc_hi_), from the build) and the
+  // range the current force pass zeroed (used_lo_, used_hi_).
+  std::vector<std::size_t> acc_lo_, acc_hi_, used_lo_, used_hi_;
   // Wall candidates per particle (CSR) and wall contact slots.
   std::vector<std::uint32_t> wrow_;
   std::vector<std::int64_t> wcand_;            // wall keys
@@ -201,6 +217,12 @@ class Simulation {
   bool reconstruct_ = false;                   // next list build reproduces the saved one
   bool dt_checked_ = false;
   bool forces_valid_ = false;
+  // From the last drift: the largest squared displacement since the list build, and whether a
+  // particle left the domain.
+  double drift_maxd2_ = 0;
+  bool drift_out_ = false;
+  std::vector<double> thread_maxd2_;  // per thread, combined after the force pass
+  std::vector<char> thread_out_;
   std::vector<const PairCoefficients*> coef_;
   int nt_ = 1;
   // Per-thread scratch for the list build (no allocation in steady state).
