@@ -182,11 +182,15 @@ void Simulation::update_walls(double t) {
     }
     W.triangles.resize(G.triangles.size());
     W.normals.resize(G.triangles.size());
+    W.box_lo.resize(G.triangles.size());
+    W.box_hi.resize(G.triangles.size());
     for (std::size_t k = 0; k < G.triangles.size(); ++k) {
       const WallTriangle& T = G.triangles[k];
       WallTriangle& Tw = W.triangles[k];
       Tw = {tf(T.a), tf(T.b), tf(T.c), T.surface};
       W.normals[k] = (Tw.b - Tw.a).cross(Tw.c - Tw.a).normalized();
+      W.box_lo[k] = Tw.a.cwiseMin(Tw.b).cwiseMin(Tw.c);
+      W.box_hi[k] = Tw.a.cwiseMax(Tw.b).cwiseMax(Tw.c);
     }
   }
 }
@@ -225,6 +229,7 @@ void Simulation::wrap(Vec3& x) const {
 
 // ---------------------------------------------------------------- neighbour list
 void Simulation::rebuild(bool sort_allowed) {
+  const double t_start = omp_get_wtime();
   const std::size_t n = p_.size();
   double rmax = 0;
   for (double r : p_.radius) rmax = std::max(rmax, r);
@@ -270,6 +275,7 @@ void Simulation::rebuild(bool sort_allowed) {
   wall_time_at_build_ = time_;
   ++builds_;
   need_build_ = false;
+  build_seconds_ += omp_get_wtime() - t_start;
 }
 
 void Simulation::build_lists(const std::vector<Vec3>& xs) {
@@ -400,7 +406,13 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
           }
         }
         const std::size_t np = W.planes.size();
+        const double reach = ri + skin;
         for (std::size_t e = 0; e < W.triangles.size(); ++e) {
+          // A particle farther than the reach from the triangle's bounding box along an axis is
+          // farther than that from the triangle: no closest point needed (an exact test).
+          const Vec3& blo = W.box_lo[e];
+          const Vec3& bhi = W.box_hi[e];
+          if ((xs[i].array() <= blo.array() - reach).any() || (xs[i].array() >= bhi.array() + reach).any()) continue;
           const WallTriangle& Tr = W.triangles[e];
           const Vec3 cp = closest_point_on_triangle(xs[i], Tr.a, Tr.b, Tr.c);
           if ((xs[i] - cp).squaredNorm() < (ri + skin) * (ri + skin)) {
@@ -526,6 +538,15 @@ void Simulation::balance_threads(const std::vector<Vec3>& xs) {
   // ~1, a touching pair ~6; a particle's sum over the accumulators ~1, each wall candidate ~4.
   const int T = nt_;
   const std::size_t n = p_.size(), np = pair_j_.size();
+  if (T == 1) {  // one thread: everything is its share
+    pair_split_ = {0, np};
+    part_split_ = {0, n};
+    acc_lo_.assign(1, 0);
+    acc_hi_.assign(1, n);
+    used_lo_.assign(1, 0);
+    used_hi_.assign(1, 0);
+    return;
+  }
   auto split = [T](std::vector<std::size_t>& out, std::size_t count, auto weight) {
     out.assign(T + 1, count);
     out[0] = 0;

@@ -108,6 +108,8 @@ class Simulation {
   std::int64_t step_count() const { return step_; }
   std::int64_t lost() const { return lost_; }
   std::int64_t neighbour_builds() const { return builds_; }
+  /// Wall-clock seconds spent building neighbour lists (engine diagnostics).
+  double neighbour_build_seconds() const { return build_seconds_; }
   std::size_t pair_count() const { return pair_i_.size(); }
   std::size_t contact_count() const;
   Stats stats() const;
@@ -134,6 +136,7 @@ class Simulation {
     std::vector<WallPlane> planes;
     std::vector<WallTriangle> triangles;
     std::vector<Vec3> normals;  // unit normal of each triangle
+    std::vector<Vec3> box_lo, box_hi;  // axis-aligned bounding box of each triangle
     Mat3 R = Mat3::Identity();
     Vec3 shift = Vec3::Zero();  // x_world = R (x0 - p) + p + translation
     Vec3 omega = Vec3::Zero(), vel = Vec3::Zero(), pivot = Vec3::Zero();
@@ -216,6 +219,7 @@ class Simulation {
   std::vector<SavedContact> pending_contacts_; // from load_state, consumed by the next list build
   bool reconstruct_ = false;                   // next list build reproduces the saved one
   bool dt_checked_ = false;
+  double build_seconds_ = 0;
   bool forces_valid_ = false;
   // From the last drift: the largest squared displacement since the list build, and whether a
   // particle left the domain.

@@ -27,7 +27,7 @@ nlohmann::json PhaseRecord::to_json() const {
                    {"end_reason", end_reason}, {"start", start.to_json()},
                    {"end", end.to_json()}, {"steps", steps},
                    {"particle_steps", particle_steps}, {"wall_seconds", wall_seconds},
-                   {"neighbour_builds", neighbour_builds}, {"pairs_end", pairs_end}};
+                   {"neighbour_builds", neighbour_builds}, {"neighbour_build_seconds", neighbour_build_seconds}, {"pairs_end", pairs_end}};
   if (charge_in_time >= 0) j["charge_in_time_s"] = charge_in_time;
   return j;
 }
@@ -133,6 +133,7 @@ PhaseRecord SequenceRunner::run_phase(std::size_t index, const SequenceHooks& ho
   }
   const std::int64_t s0 = sim.step_count();
   const std::int64_t b0 = sim.neighbour_builds();
+  const double bs0 = sim.neighbour_build_seconds();
   const std::int64_t max_steps = steps_in(ph.max_time, dt);
   const std::int64_t min_steps = std::llround(ph.min_time / dt);
   const std::int64_t check_steps = steps_in(e_.at_rest.check_interval, dt);
@@ -201,6 +202,7 @@ PhaseRecord SequenceRunner::run_phase(std::size_t index, const SequenceHooks& ho
   rec.end = point();
   rec.steps = sim.step_count() - s0;
   rec.neighbour_builds = sim.neighbour_builds() - b0;
+  rec.neighbour_build_seconds = sim.neighbour_build_seconds() - bs0;
   rec.pairs_end = sim.pair_count();
   rec.particle_steps = psteps;
   rec.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall0).count();

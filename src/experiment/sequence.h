@@ -34,6 +34,7 @@ struct PhaseRecord {
   std::int64_t steps = 0;
   double particle_steps = 0, wall_seconds = 0;
   std::int64_t neighbour_builds = 0;   // engine diagnostics: Verlet list rebuilds in the phase
+  double neighbour_build_seconds = 0;  // ... and the wall-clock seconds they took
   std::size_t pairs_end = 0;           // listed pairs at the phase's end
   double charge_in_time = -1;  // charge_in phases: when the last batch went in
   nlohmann::json to_json() const;
