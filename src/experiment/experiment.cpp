@@ -172,6 +172,23 @@ std::vector<PhaseSpec> read_phase_sequence(TableReader t) {
   return phases;
 }
 
+void read_particle_and_materials(TableReader& root, Experiment& e) {
+  {
+    auto t = root.table("particle");
+    e.particle.diameter = t.number("diameter");
+    e.particle.density = t.number("density");
+    t.finish();
+    positive(e.particle.diameter, "particle.diameter");
+    positive(e.particle.density, "particle.density");
+  }
+  auto mats = root.table("materials");
+  e.particle_material = read_material(mats.table("particle"), "particle", false, nullptr);
+  e.particle_material.density = e.particle.density;
+  e.wall_material = read_material(mats.table("wall"), "wall", true, &e.wall_rolling_from_particle);
+  e.wall_material.density = e.particle.density;  // unused by walls
+  mats.finish();
+}
+
 Experiment parse_experiment(const std::string& text, const std::string& source_name) {
   Experiment e;
   e.table = parse_toml(text, source_name);
@@ -190,22 +207,7 @@ Experiment parse_experiment(const std::string& text, const std::string& source_n
     t.finish();
   }
   e.rig = read_rig_geometry(root.table("geometry"));
-  {
-    auto t = root.table("particle");
-    e.particle.diameter = t.number("diameter");
-    e.particle.density = t.number("density");
-    t.finish();
-    positive(e.particle.diameter, "particle.diameter");
-    positive(e.particle.density, "particle.density");
-  }
-  {
-    auto mats = root.table("materials");
-    e.particle_material = read_material(mats.table("particle"), "particle", false, nullptr);
-    e.particle_material.density = e.particle.density;
-    e.wall_material = read_material(mats.table("wall"), "wall", true, &e.wall_rolling_from_particle);
-    e.wall_material.density = e.particle.density;  // unused by walls
-    mats.finish();
-  }
+  read_particle_and_materials(root, e);
   {
     auto t = root.table("feed");
     e.feed.region = read_box(t, "region_lo", "region_hi");

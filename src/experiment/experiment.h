@@ -122,6 +122,8 @@ AtRestRule read_at_rest(TableReader t, double dt);
 /// The [phases] table: the sequence and one [phases.X] per name in it, in order; exactly one
 /// phase feeds until the charge is in.
 std::vector<PhaseSpec> read_phase_sequence(TableReader t);
+/// The [particle] and [materials] tables (particle and wall materials) into e.
+void read_particle_and_materials(TableReader& root, Experiment& e);
 /// The [output] and [run] tables (snapshot interval, seed, threads) into e.
 void read_output_and_run(TableReader& root, Experiment& e);
 

@@ -102,22 +102,7 @@ HoldExperiment parse_hold_experiment(const std::string& text, const std::string&
     e.domain = read_box(t, "lo", "hi");
     t.finish();
   }
-  {
-    auto t = root.table("particle");
-    e.particle.diameter = t.number("diameter");
-    e.particle.density = t.number("density");
-    t.finish();
-    positive(e.particle.diameter, "particle.diameter");
-    positive(e.particle.density, "particle.density");
-  }
-  {
-    auto mats = root.table("materials");
-    e.particle_material = read_material(mats.table("particle"), "particle", false, nullptr);
-    e.particle_material.density = e.particle.density;
-    e.wall_material = read_material(mats.table("wall"), "wall", true, &e.wall_rolling_from_particle);
-    e.wall_material.density = e.particle.density;
-    mats.finish();
-  }
+  read_particle_and_materials(root, e);
   {
     auto t = root.table("loading");
     HoldLoading& L = h.loading;
