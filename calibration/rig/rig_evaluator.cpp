@@ -3,8 +3,14 @@
 #include "common/error.h"
 #include "common/files.h"
 #include "experiment/rig_run.h"
+#include "calibration/run_database.h"
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
 
 namespace cs::calib {
+namespace fs = std::filesystem;
 namespace {
 
 class RigEvaluator final : public Evaluator {
@@ -24,8 +30,29 @@ class RigEvaluator final : public Evaluator {
     opt.quiet = true;
     opt.snapshots = false;
     opt.save_state_after = "";
+    std::optional<fs::path> folder;
+    if (!checkpoint_dir_.empty()) {
+      // One folder per request; the run's checkpoint lives in its partial folder until it ends.
+      folder = checkpoint_dir_ / ("run-" + content_hash(record_key(hash_, req.params, req.seed)));
+      opt.out_dir = folder;
+      opt.checkpoint_every = checkpoint_every_;
+    }
     try {
-      return eval_result_from_outcome(experiment::run_rig(experiment_, o, opt));
+      experiment::RigOutcome out;
+      bool resumed = false;
+      if (folder && fs::exists(experiment::checkpoint_path(*folder))) {
+        experiment::RunOptions ropt = opt;
+        ropt.resume = true;
+        try {
+          out = experiment::run_rig(experiment_, o, ropt);
+          resumed = true;
+        } catch (const InputError&) {
+          // A checkpoint that does not fit (another code version's, a damaged file): run afresh.
+        }
+      }
+      if (!resumed) out = experiment::run_rig(experiment_, o, opt);
+      if (folder) remove_folder(*folder);
+      return eval_result_from_outcome(out);
     } catch (const InputError&) {
       throw;  // bad parameters are the caller's error, not a failed run
     } catch (const std::exception& e) {
@@ -37,6 +64,11 @@ class RigEvaluator final : public Evaluator {
   }
 
   std::string experiment_hash() const override { return hash_; }
+  void set_checkpoints(const std::string& dir, double every_s) override {
+    require(std::isfinite(every_s) && every_s >= 0, "--checkpoint-every", every_s, "must be >= 0 seconds");
+    checkpoint_dir_ = dir;
+    checkpoint_every_ = every_s;
+  }
   std::vector<std::string> parameter_names() const override {
     return {"mu_s", "mu_r", "restitution", "wall_friction"};
   }
@@ -45,6 +77,16 @@ class RigEvaluator final : public Evaluator {
   experiment::Experiment experiment_;
   std::string hash_;
   int threads_;
+  fs::path checkpoint_dir_;
+  double checkpoint_every_ = 600;
+
+  static void remove_folder(const fs::path& f) {
+    std::error_code ec;
+    fs::remove_all(f, ec);
+    fs::path p = f;
+    p += ".partial";
+    fs::remove_all(p, ec);
+  }
 };
 
 }  // namespace

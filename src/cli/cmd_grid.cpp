@@ -20,7 +20,8 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
     int jobs = 1, threads = 1, np = 1;
     std::string engine = "cargoslip";
     double uncertainty = 0.5;
-    bool json = false;
+    bool json = false, no_checkpoints = false;
+    double checkpoint_every = 600;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("EXPERIMENT", o->experiment, "experiment file, or 'synthetic'")->required();
@@ -34,6 +35,11 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
   sub->add_option("--point", o->point, "instead of the grid: one point, e.g. mu_s=0.7,mu_r=0.6");
   sub->add_option("--write-measured", o->write_measured, "with --point: write a measured file of its values");
   sub->add_option("--uncertainty", o->uncertainty, "with --write-measured: uncertainty_deg of each angle");
+  sub->add_option("--checkpoint-every", o->checkpoint_every,
+                  "seconds of wall clock between checkpoints of each rig run (in <db>.checkpoints/): a killed "
+                  "run, asked for again, resumes from its last one")
+      ->capture_default_str();
+  sub->add_flag("--no-checkpoints", o->no_checkpoints, "write no checkpoints of the rig runs");
   sub->add_flag("--json", o->json, "print the result as one JSON object on stdout");
   sub->add_option("--engine", o->engine, "cargoslip (default) or liggghts (each run: mpirun -np N liggghts)");
   sub->add_option("--np", o->np, "MPI ranks of each LIGGGHTS run (with --engine liggghts)");
@@ -44,6 +50,7 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
     cs::require(o->engine == "cargoslip" || o->engine == "liggghts", "--engine", o->engine, "known: cargoslip, liggghts");
     auto ev = o->engine == "liggghts" ? cs::liggghts::make_liggghts_evaluator(o->experiment, o->np)
                                       : make_evaluator(o->experiment, o->threads);
+    if (!o->no_checkpoints) ev->set_checkpoints(o->db + ".checkpoints", o->checkpoint_every);
     RunDatabase db(o->db);
     // Under `mpirun -np K`: rank 0 runs the grid, ranks 1..K-1 run its evaluations.
     Distributed dist(*ev, db, MpiEnv::detect(), DistributedOptions{"grid", 60, 0.05, 120, !o->json});

@@ -1,6 +1,8 @@
 // cargoslip CLI: `cargoslip rig EXPERIMENT --mu-s A --mu-r B ...` runs the calibration rig's
 // sequence (fill, settle, gate removal, discharge, measure) and writes a run folder.
+#include <cmath>
 #include <csignal>
+#include <limits>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -17,7 +19,8 @@ struct RigArgs {
   double mu_s = 0, mu_r = 0;
   std::int64_t seed = -1;
   int threads = -1;
-  bool no_snapshots = false, json = false, quiet = false;
+  bool no_snapshots = false, json = false, quiet = false, resume = false;
+  double checkpoint_every = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
   std::string engine = "cargoslip";  // or "liggghts"
   int np = 1;                        // MPI ranks with --engine liggghts
 };
@@ -38,6 +41,8 @@ void run(const RigArgs& a) {
     opt.restart_file = a.restart;
     opt.restart_after = a.restart_after;
   }
+  if (!std::isnan(a.checkpoint_every)) opt.checkpoint_every = a.checkpoint_every;
+  opt.resume = a.resume;
   if (!a.out.empty()) {
     opt.out_dir = a.out;
   } else {
@@ -47,9 +52,13 @@ void run(const RigArgs& a) {
        << (a.engine == "liggghts" ? "-liggghts" : "");
     opt.out_dir = os.str();
   }
-  // Ctrl-C / kill: stop at the next chunk so the partial run folder is removed.
+  // Ctrl-C / kill: stop at the next chunk so the partial run folder is removed (or, with
+  // checkpoints, kept with its last checkpoint for --resume).
   cs::experiment::stop_on_signals();
   cs::require(a.engine == "cargoslip" || a.engine == "liggghts", "--engine", a.engine, "known: cargoslip, liggghts");
+  if (a.engine == "liggghts")
+    cs::require(!opt.checkpoint_every && !opt.resume, "--engine", a.engine,
+                "checkpoints (--checkpoint-every, --resume) are for our engine only");
   RigOutcome r = a.engine == "liggghts" ? cs::liggghts::run_rig_liggghts(e, o, opt, {a.np, true}) : run_rig(e, o, opt);
   if (a.json) {
     std::cout << r.summary.dump(2) << std::endl;
@@ -81,6 +90,11 @@ CS_REGISTER_COMMAND(30, [](CLI::App& app) {
       ->default_val("settle");
   sub->add_option("--save-state-at", a->save_state_at, "Save the state at the end of: settled | <phase> | none")
       ->default_val("settled");
+  sub->add_option("--checkpoint-every", a->checkpoint_every,
+                  "Save a checkpoint every SECONDS of wall clock (0: at every at-rest check); a stopped or "
+                  "killed run keeps its partial folder and --resume continues it");
+  sub->add_flag("--resume", a->resume,
+                "Continue the stopped run in --out from its checkpoint (same experiment and options)");
   sub->add_flag("--no-snapshots", a->no_snapshots, "Write no HDF5/XDMF snapshot series");
   sub->add_flag("--quiet", a->quiet, "No progress lines on stderr");
   sub->add_flag("--json", a->json, "Print summary.json on stdout");

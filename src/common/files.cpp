@@ -23,16 +23,22 @@ void write_file_atomic(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
-RunFolder::RunFolder(fs::path final_path) : final_(std::move(final_path)) {
+RunFolder::RunFolder(fs::path final_path, Start start) : final_(std::move(final_path)) {
   work_ = final_;
   work_ += ".partial";
+  if (start == Start::Continue) {
+    if (!fs::is_directory(work_))
+      throw InputError("run folder " + work_.string() + ": no partial run folder to continue");
+    keep_ = true;
+    return;
+  }
   std::error_code ec;
   fs::remove_all(work_, ec);
   fs::create_directories(work_);
 }
 
 RunFolder::~RunFolder() {
-  if (!committed_) {
+  if (!committed_ && !keep_) {
     std::error_code ec;
     fs::remove_all(work_, ec);
   }

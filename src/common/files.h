@@ -11,10 +11,14 @@ namespace cs {
 void write_file_atomic(const std::filesystem::path& path, const std::string& text);
 
 /// A run folder built in "<final>.partial" and renamed to <final> by commit();
-/// if the object is destroyed without commit() (an exception), the partial folder is removed.
+/// if the object is destroyed without commit() (an exception), the partial folder is removed,
+/// unless keep_on_failure() was called (a run that wrote a checkpoint to resume from).
 class RunFolder {
  public:
-  explicit RunFolder(std::filesystem::path final_path);
+  enum class Start { Fresh, Continue };
+  /// Fresh: a new, empty partial folder. Continue: go on in the existing partial folder (a
+  /// resumed run; InputError naming it if it is not there).
+  explicit RunFolder(std::filesystem::path final_path, Start start = Start::Fresh);
   ~RunFolder();
   RunFolder(const RunFolder&) = delete;
   RunFolder& operator=(const RunFolder&) = delete;
@@ -23,10 +27,12 @@ class RunFolder {
   const std::filesystem::path& final_path() const { return final_; }
   /// Move the finished folder into place (replacing an older one of the same name).
   void commit();
+  /// Keep the partial folder if the run does not commit.
+  void keep_on_failure() { keep_ = true; }
 
  private:
   std::filesystem::path final_, work_;
-  bool committed_ = false;
+  bool committed_ = false, keep_ = false;
 };
 
 /// Read a whole text file; InputError naming the path if it cannot be read.

@@ -1050,8 +1050,17 @@ EngineState Simulation::save_state() const {
   s.lost = lost_;
   s.wall_time_at_build = wall_time_at_build_;
   for (const auto& g : groups_) s.wall_active.push_back(g.active ? 1 : 0);
-  if (need_build_) return s;  // x_at_build empty: the next step builds afresh
-  s.x_at_build = x0_;
+  if (need_build_) {
+    // x_at_build stays empty: the next step builds afresh (particles were added or removed, or
+    // walls switched). The contact histories still travel, by particle ids: from the last list,
+    // or, if no list was built since a load, those the loaded state brought.
+    if (pair_j_.empty() && wslots_.empty()) {
+      s.contacts = pending_contacts_;
+      return s;
+    }
+  } else {
+    s.x_at_build = x0_;
+  }
   for (std::size_t k = 0; k < pair_j_.size(); ++k) {
     const ContactHistory& h = pair_h_[k];
     if (h.shear.isZero(0) && h.roll.isZero(0)) continue;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "common/error.h"
 
@@ -78,6 +79,19 @@ std::size_t BoxInserter::insert_batch(dem::Simulation& sim, std::int64_t k) {
   for (const Vec3& x : pos) sim.add_particle(x, feed_.velocity, feed_.angular_velocity, particle_.radius(), material_);
   inserted_ += n;
   return n;
+}
+
+nlohmann::json BoxInserter::state() const {
+  std::ostringstream os;
+  os << rng_;
+  return {{"inserted", inserted_}, {"rng", os.str()}};
+}
+
+void BoxInserter::restore(const nlohmann::json& state) {
+  inserted_ = state.at("inserted").get<std::size_t>();
+  std::istringstream is(state.at("rng").get<std::string>());
+  is >> rng_;
+  if (!is) throw std::runtime_error("checkpoint: the feed's generator state cannot be read");
 }
 
 }  // namespace cs::experiment

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <random>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "dem/simulation.h"
@@ -35,6 +36,10 @@ class BoxInserter {
   bool done() const { return inserted_ >= total_; }
   /// For a restart after the fill: the charge is already in.
   void mark_done() { inserted_ = total_; }
+  /// The feed's own state (particles inserted, the generator's state as text), for a checkpoint
+  /// in mid-fill; restore() puts it back so the next batch is the one the continuous run inserts.
+  nlohmann::json state() const;
+  void restore(const nlohmann::json& state);
   std::int64_t batches_needed() const;  // batches until the charge is in
   /// Optional: called before each batch to move the region (e.g. a spout kept above the pile).
   std::function<Box(const dem::Simulation&)> region_update;

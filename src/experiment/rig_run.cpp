@@ -118,6 +118,12 @@ void write_rig_summary_fields(nlohmann::json& j, const Experiment& e, const RigO
   j["settled_angles"] = out.settled_angles ? *out.settled_angles : nlohmann::json(nullptr);
 }
 
+fs::path checkpoint_path(const fs::path& out_dir) {
+  fs::path p = out_dir;
+  p += ".partial";
+  return p / "checkpoint.h5";
+}
+
 RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
@@ -150,9 +156,48 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   if (!opt.save_state_after.empty())
     require(e.phase_index(opt.save_state_after) >= 0, "--save-state-at", opt.save_state_after,
             "no such phase in phases.sequence");
+  if (opt.checkpoint_every) {
+    require(std::isfinite(*opt.checkpoint_every) && *opt.checkpoint_every >= 0, "--checkpoint-every",
+            *opt.checkpoint_every, "must be >= 0 seconds");
+    require(opt.out_dir.has_value(), "--checkpoint-every", *opt.checkpoint_every, "needs a run folder (--out)");
+  }
+  if (opt.resume) {
+    require(opt.out_dir.has_value(), "--resume", "true", "needs the run folder (--out) of the stopped run");
+    require(!restarting, "--resume", opt.out_dir->string(), "cannot be combined with --restart");
+    require(std::filesystem::exists(checkpoint_path(*opt.out_dir)), "--resume", checkpoint_path(*opt.out_dir).string(),
+            "no checkpoint there (a run writes one with --checkpoint-every)");
+  }
 
   std::optional<RunFolder> folder;
-  if (opt.out_dir) folder.emplace(*opt.out_dir);
+  if (opt.out_dir) folder.emplace(*opt.out_dir, opt.resume ? RunFolder::Start::Continue : RunFolder::Start::Fresh);
+  const std::string as_run = to_toml(e, "");
+
+  // A resumed run: the checkpoint's engine state and sequence state.
+  dem::EngineState ckpt_state;
+  nlohmann::json ckpt;
+  std::optional<PhaseProgress> resume_at;
+  if (opt.resume) {
+    std::string text;
+    ckpt_state = read_state_file(checkpoint_path(*opt.out_dir), &text);
+    const std::string where = checkpoint_path(*opt.out_dir).string();
+    try {
+      ckpt = nlohmann::json::parse(text);
+    } catch (const std::exception&) {
+      throw InputError("--resume " + where + ": the checkpoint holds no readable sequence state");
+    }
+    require(ckpt.value("format", "") == "cargoslip-rig-checkpoint", "--resume", where, "not a rig checkpoint");
+    if (ckpt.at("experiment_as_run").get<std::string>() != as_run) {
+      const auto& p = ckpt.at("parameters");
+      std::ostringstream os;
+      os << "the checkpoint was written for other inputs (its mu_s " << p.at("mu_s") << ", mu_r " << p.at("mu_r")
+         << ", seed " << p.at("seed") << ", threads " << p.at("threads") << ", experiment " << p.at("experiment")
+         << "); give the same experiment and options, or another --out";
+      throw InputError("--resume " + where + ": " + os.str());
+    }
+    resume_at = PhaseProgress::from_json(ckpt.at("phase"));
+    first = resume_at->index;
+    for (const auto& r : ckpt.at("phases_done")) out.phases.push_back(PhaseRecord::from_json(r));
+  }
 
   Scenario sc = build_scenario(e, e.threads);
   dem::Simulation& sim = *sc.sim;
@@ -174,6 +219,10 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
             "the state's particle count does not match the experiment's charge");
     feed.mark_done();
   }
+  if (resume_at) {
+    sim.load_state(ckpt_state);
+    feed.restore(ckpt.at("feed"));
+  }
   if (folder) {
     std::ostringstream hdr;
     hdr << "experiment as run by cargoslip " << version() << " (from " << e0.source.string() << ")\n"
@@ -182,7 +231,9 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
     write_file_atomic(folder->dir() / "experiment.toml", to_toml(e, hdr.str()));
   }
   std::unique_ptr<SnapshotSeries> series;
-  if (folder && opt.snapshots) series = std::make_unique<SnapshotSeries>(folder->dir());
+  if (folder && opt.snapshots)
+    series = resume_at ? std::make_unique<SnapshotSeries>(folder->dir(), ckpt.at("snapshot_frames").get<std::size_t>())
+                       : std::make_unique<SnapshotSeries>(folder->dir());
 
   SequenceRunner runner(e, sc, &feed, progress);
   SequenceHooks hooks;
@@ -194,16 +245,68 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
     if (watching_discharge) bottom_count.emplace_back(s.time(), count_below(s.particles(), e.rig.z_middle_floor));
   };
   std::string state_file;
+  int resumes = 0;
+  double wall_before = 0, cpu_before = 0;
+  if (resume_at) {
+    for (const auto& tn : ckpt.at("bottom_count")) bottom_count.emplace_back(tn.at(0).get<double>(), tn.at(1).get<std::size_t>());
+    watching_discharge = ckpt.at("watching_discharge").get<bool>();
+    out.gate_open_time_s = ckpt.at("gate_open_time_s").get<double>();
+    out.fill_time_s = ckpt.at("fill_time_s").get<double>();
+    out.status = ckpt.at("status").get<std::string>();
+    if (!ckpt.at("settled_angles").is_null()) out.settled_angles = ckpt.at("settled_angles");
+    state_file = ckpt.at("state_file").get<std::string>();
+    resumes = ckpt.at("resumes").get<int>() + 1;
+    wall_before = ckpt.at("wall_seconds").get<double>();
+    cpu_before = ckpt.at("cpu_seconds").get<double>();
+  }
+  // Checkpoints: everything above the engine that the rest of the run reads.
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  int checkpoints = 0;
+  if (folder && opt.checkpoint_every) {
+    hooks.checkpoint = [&](const PhaseProgress& pr) {
+      const auto now = std::chrono::steady_clock::now();
+      if (std::chrono::duration<double>(now - last_checkpoint).count() < *opt.checkpoint_every) return;
+      nlohmann::json c;
+      c["format"] = "cargoslip-rig-checkpoint";
+      c["version"] = 1;
+      c["experiment_as_run"] = as_run;
+      c["parameters"] = {{"mu_s", e.particle_material.friction}, {"mu_r", e.particle_material.rolling_friction},
+                         {"seed", e.seed},    {"threads", e.threads},
+                         {"experiment", e0.source.string()}};
+      c["phase"] = pr.to_json();
+      c["phases_done"] = nlohmann::json::array();
+      for (const auto& r : out.phases) c["phases_done"].push_back(r.to_json());
+      c["feed"] = feed.state();
+      c["bottom_count"] = nlohmann::json::array();
+      for (const auto& [t, n] : bottom_count) c["bottom_count"].push_back({t, n});
+      c["watching_discharge"] = watching_discharge;
+      c["gate_open_time_s"] = out.gate_open_time_s;
+      c["fill_time_s"] = out.fill_time_s;
+      c["status"] = out.status;
+      c["settled_angles"] = out.settled_angles ? *out.settled_angles : nlohmann::json(nullptr);
+      c["state_file"] = state_file;
+      c["resumes"] = resumes;
+      c["wall_seconds"] = wall_before + std::chrono::duration<double>(now - t0).count();
+      c["cpu_seconds"] = cpu_before + static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+      c["snapshot_frames"] = series ? series->frames() : 0;
+      write_state_file(checkpoint_path(*opt.out_dir), sim.save_state(), c.dump());
+      folder->keep_on_failure();
+      ++checkpoints;
+      last_checkpoint = std::chrono::steady_clock::now();
+      if (opt.after_checkpoint) opt.after_checkpoint();
+    };
+  }
   for (std::size_t i = first; i < e.phases.size(); ++i) {
     const PhaseSpec& ph = e.phases[i];
     const bool opens_gate = std::find(ph.remove_walls.begin(), ph.remove_walls.end(), "gate") != ph.remove_walls.end();
-    if (opens_gate) {
+    const bool resumed_phase = resume_at && i == first;
+    if (opens_gate && !resumed_phase) {
       out.gate_open_time_s = sim.time();
       watching_discharge = true;
       bottom_count.emplace_back(sim.time(), count_below(sim.particles(), e.rig.z_middle_floor));
       if (i > 0 && !out.settled_angles) out.settled_angles = measure_settled_angles(e, sim.particles(), sim.time());
     }
-    PhaseRecord rec = runner.run_phase(i, hooks);
+    PhaseRecord rec = runner.run_phase(i, hooks, resumed_phase ? &*resume_at : nullptr);
     if (ph.until == "charge_in") {
       out.fill_time_s = rec.charge_in_time;
       if (!feed.done()) out.status = "fill_incomplete";
@@ -246,7 +349,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
     out.status = "particles_unaccounted";
   out.angles = measure_rig_angles(e, sim.particles(), sim.time());
   for (const auto& r : out.phases) out.particle_steps += r.particle_steps;
-  out.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.wall_seconds = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.particle_steps_per_s = out.wall_seconds > 0 ? out.particle_steps / out.wall_seconds : 0;
   if (opt.keep_states) out.final_state = sim.save_state();
 
@@ -257,14 +360,19 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   write_rig_summary_fields(j, e, out, sc.time_step);
   j["wall_seconds"] = out.wall_seconds;
   // Process CPU time (all threads): on a shared machine wall time depends on the load.
-  j["cpu_seconds"] = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  j["cpu_seconds"] = cpu_before + static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   j["particle_steps"] = out.particle_steps;
   j["particle_steps_per_s"] = out.particle_steps_per_s;
   j["restarted_from"] = restarting ? nlohmann::json{{"file", opt.restart_file ? opt.restart_file->string() : ""},
                                                     {"after_phase", opt.restart_after},
                                                     {"time_s", restart->time}}
                                    : nlohmann::json(nullptr);
+  j["checkpoints"] = {{"written", checkpoints},
+                      {"every_s", opt.checkpoint_every ? nlohmann::json(*opt.checkpoint_every) : nlohmann::json(nullptr)},
+                      {"resumes", resumes}};
   if (folder) {
+    std::error_code ec;
+    std::filesystem::remove(checkpoint_path(*opt.out_dir), ec);  // the finished run needs none
     write_frame_file(folder->dir() / "final.h5", sim.particles(), sim.time());
     j["files"] = {{"experiment", "experiment.toml"}, {"final", "final.h5"}, {"summary", "summary.json"}};
     if (series) {

@@ -2,6 +2,7 @@
 // fill, settle until at rest, remove the gate, run until at rest, measure. Callable in-process
 // (the calibration's evaluator calls run_rig) and cheap when no output is asked for.
 #pragma once
+#include <functional>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -34,7 +35,19 @@ struct RunOptions {
   const dem::EngineState* restart = nullptr;
   std::optional<std::filesystem::path> restart_file;
   std::string restart_after = "settle";
+  // Checkpoints (with out_dir): every `checkpoint_every` seconds of wall clock, at the next
+  // at-rest check (0: at every check), the run saves what it needs to go on (engine state with
+  // contact histories, the phase's progress, the feed's generator, the measurements so far) to
+  // <out>.partial/checkpoint.h5, and a run that is stopped or killed keeps its partial folder.
+  // `resume` continues from that checkpoint bit for bit (same experiment, parameters, seed and
+  // threads, which it checks); the finished folder holds no checkpoint.
+  std::optional<double> checkpoint_every;
+  bool resume = false;
+  std::function<void()> after_checkpoint;  // called after each checkpoint is written (tests)
 };
+
+/// The checkpoint file of a run folder (in its partial folder while the run is unfinished).
+std::filesystem::path checkpoint_path(const std::filesystem::path& out_dir);
 
 /// Where the particles are at the end (the rig's parts by z; see geometry::classify).
 struct Accounting {

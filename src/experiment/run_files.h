@@ -4,6 +4,7 @@
 #pragma once
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "dem/simulation.h"
 
@@ -13,6 +14,8 @@ namespace cs::experiment {
 class SnapshotSeries {
  public:
   explicit SnapshotSeries(const std::filesystem::path& dir);
+  /// Continue the series in `dir` with its first `keep_frames` frames (a resumed run).
+  SnapshotSeries(const std::filesystem::path& dir, std::size_t keep_frames);
   ~SnapshotSeries();
   void write(const dem::Particles& p, double time);
   std::size_t frames() const { return frames_; }
@@ -25,8 +28,10 @@ class SnapshotSeries {
 
 /// One frame in its own HDF5 file (with an XDMF beside it).
 void write_frame_file(const std::filesystem::path& h5, const dem::Particles& p, double time);
-/// The engine state (for a restart that continues bit for bit).
-void write_state_file(const std::filesystem::path& path, const dem::EngineState& s);
-dem::EngineState read_state_file(const std::filesystem::path& path);
+/// The engine state (for a restart that continues bit for bit), with an optional attachment
+/// (text the caller keeps beside the state: a checkpoint's sequence state).
+void write_state_file(const std::filesystem::path& path, const dem::EngineState& s,
+                      const std::string& attachment = {});
+dem::EngineState read_state_file(const std::filesystem::path& path, std::string* attachment = nullptr);
 
 }  // namespace cs::experiment

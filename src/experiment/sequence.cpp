@@ -32,11 +32,60 @@ nlohmann::json PhaseRecord::to_json() const {
   return j;
 }
 
+PhasePoint point_from_json(const nlohmann::json& j) {
+  return {j.at("time_s").get<double>(), j.at("particles").get<std::size_t>(), j.at("kinetic_energy_J").get<double>(),
+          j.at("mean_speed_m_s").get<double>(), j.at("max_speed_m_s").get<double>()};
+}
+
+PhaseRecord PhaseRecord::from_json(const nlohmann::json& j) {
+  PhaseRecord r;
+  r.name = j.at("name").get<std::string>();
+  r.until = j.at("until").get<std::string>();
+  r.end_reason = j.at("end_reason").get<std::string>();
+  r.start = point_from_json(j.at("start"));
+  r.end = point_from_json(j.at("end"));
+  r.steps = j.at("steps").get<std::int64_t>();
+  r.particle_steps = j.at("particle_steps").get<double>();
+  r.wall_seconds = j.at("wall_seconds").get<double>();
+  r.neighbour_builds = j.at("neighbour_builds").get<std::int64_t>();
+  r.neighbour_build_seconds = j.at("neighbour_build_seconds").get<double>();
+  r.pairs_end = j.at("pairs_end").get<std::size_t>();
+  r.charge_in_time = j.value("charge_in_time_s", -1.0);
+  return r;
+}
+
+nlohmann::json PhaseProgress::to_json() const {
+  return {{"index", index},
+          {"record", rec.to_json()},
+          {"start_step", start_step},
+          {"start_builds", start_builds},
+          {"build_seconds", build_seconds},
+          {"particle_steps", particle_steps},
+          {"wall_seconds", wall_seconds},
+          {"done_step", done_step},
+          {"last_snapshot_step", last_snapshot_step}};
+}
+
+PhaseProgress PhaseProgress::from_json(const nlohmann::json& j) {
+  PhaseProgress p;
+  p.index = j.at("index").get<std::size_t>();
+  p.rec = PhaseRecord::from_json(j.at("record"));
+  p.start_step = j.at("start_step").get<std::int64_t>();
+  p.start_builds = j.at("start_builds").get<std::int64_t>();
+  p.build_seconds = j.at("build_seconds").get<double>();
+  p.particle_steps = j.at("particle_steps").get<double>();
+  p.wall_seconds = j.at("wall_seconds").get<double>();
+  p.done_step = j.at("done_step").get<std::int64_t>();
+  p.last_snapshot_step = j.at("last_snapshot_step").get<std::int64_t>();
+  return p;
+}
+
 namespace {
 std::atomic<bool> g_stop{false};
 }
 void request_stop() { g_stop.store(true); }
 bool stop_requested() { return g_stop.load(); }
+void clear_stop_request() { g_stop.store(false); }
 void stop_on_signals() {
   std::signal(SIGINT, [](int) { request_stop(); });
   std::signal(SIGTERM, [](int) { request_stop(); });
@@ -115,25 +164,40 @@ PhasePoint SequenceRunner::point() const {
   return {sc_.sim->time(), st.particles, st.kinetic_energy, st.mean_speed, st.max_speed};
 }
 
-PhaseRecord SequenceRunner::run_phase(std::size_t index, const SequenceHooks& hooks) {
+PhaseRecord SequenceRunner::run_phase(std::size_t index, const SequenceHooks& hooks, const PhaseProgress* resume) {
   const PhaseSpec& ph = e_.phases.at(index);
   dem::Simulation& sim = *sc_.sim;
   const double dt = e_.numerics.dt;
-  const auto t_wall0 = std::chrono::steady_clock::now();
+  // A resumed phase counts its wall time from the checkpoint's total.
+  const auto t_wall0 = std::chrono::steady_clock::now() -
+                       std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                           std::chrono::duration<double>(resume ? resume->wall_seconds : 0.0));
   PhaseRecord rec;
-  rec.name = ph.name;
-  rec.until = ph.until;
-  for (const auto& w : ph.remove_walls) sim.set_wall_active(sc_.wall_groups.at(w), false);
-  rec.start = point();
-  {
+  std::int64_t s0, b0;
+  double bs0;
+  if (resume) {
+    if (resume->index != index) throw std::logic_error("resume: checkpoint of another phase");
+    rec = resume->rec;
+    s0 = resume->start_step;
+    b0 = resume->start_builds;
+    bs0 = sim.neighbour_build_seconds() - resume->build_seconds;
+    last_snapshot_step_ = resume->last_snapshot_step;
+    std::ostringstream os;
+    os << "[" << ph.name << "] resumed: t = " << sim.time() << " s, particles = " << sim.particles().size();
+    progress_.event(os.str());
+  } else {
+    rec.name = ph.name;
+    rec.until = ph.until;
+    for (const auto& w : ph.remove_walls) sim.set_wall_active(sc_.wall_groups.at(w), false);
+    rec.start = point();
     std::ostringstream os;
     os << "[" << ph.name << "] start: t = " << rec.start.time << " s, particles = " << rec.start.particles
        << ", KE = " << rec.start.kinetic_energy << " J";
     progress_.event(os.str());
+    s0 = sim.step_count();
+    b0 = sim.neighbour_builds();
+    bs0 = sim.neighbour_build_seconds();
   }
-  const std::int64_t s0 = sim.step_count();
-  const std::int64_t b0 = sim.neighbour_builds();
-  const double bs0 = sim.neighbour_build_seconds();
   const std::int64_t max_steps = steps_in(ph.max_time, dt);
   const std::int64_t min_steps = std::llround(ph.min_time / dt);
   const std::int64_t check_steps = steps_in(e_.at_rest.check_interval, dt);
@@ -143,7 +207,8 @@ PhaseRecord SequenceRunner::run_phase(std::size_t index, const SequenceHooks& ho
   const bool feeding = ph.until == "charge_in";
   if (feeding && !feed_) throw std::logic_error("phase " + ph.name + ": no feed");
   std::int64_t done_step = -1;  // charge_in: the step at which the last batch went in
-  if (feeding && feed_->done()) done_step = s0;
+  if (resume) done_step = resume->done_step;
+  else if (feeding && feed_->done()) done_step = s0;
 
   auto take_snapshot = [&](std::int64_t s) {
     if (hooks.snapshot && s % snap_steps == 0 && s != last_snapshot_step_ && sim.particles().size() > 0) {
@@ -151,43 +216,61 @@ PhaseRecord SequenceRunner::run_phase(std::size_t index, const SequenceHooks& ho
       last_snapshot_step_ = s;
     }
   };
-  double psteps = 0;
+  double psteps = resume ? resume->particle_steps : 0;
+  // A resumed phase starts where the checkpoint hook was called: this step's events are done.
+  bool events_done = resume != nullptr;
   for (;;) {
     const std::int64_t s = sim.step_count(), k = s - s0;
-    if (feeding && !feed_->done() && k % batch_steps == 0) {
-      feed_->insert_batch(sim, k / batch_steps);
-      if (feed_->done()) {
-        done_step = s;
-        rec.charge_in_time = sim.time();
+    if (!events_done) {
+      if (feeding && !feed_->done() && k % batch_steps == 0) {
+        feed_->insert_batch(sim, k / batch_steps);
+        if (feed_->done()) {
+          done_step = s;
+          rec.charge_in_time = sim.time();
+        }
       }
-    }
-    take_snapshot(s);
-    // End rules.
-    if (feeding && done_step >= 0 && s >= done_step + extra_steps) {
-      rec.end_reason = "charge_in";
-      break;
-    }
-    if (k % check_steps == 0 && k > 0) {
-      const dem::Stats st = sim.stats();
-      if (hooks.check) hooks.check(sim);
-      double fraction = static_cast<double>(k) / max_steps;
-      if (feeding && feed_->total()) {
-        // The cost of a step grows with the particles in: the work done by fill fraction f
-        // is about f^2 of the whole fill's.
-        const double f = double(feed_->inserted()) / feed_->total();
-        fraction = f * f;
+      take_snapshot(s);
+      // End rules.
+      if (feeding && done_step >= 0 && s >= done_step + extra_steps) {
+        rec.end_reason = "charge_in";
+        break;
       }
-      progress_.update(ph.name, sim.time(), st.particles, st.kinetic_energy, std::min(1.0, fraction));
-      if (ph.until == "at_rest" && k >= min_steps && st.mean_speed < e_.at_rest.mean_speed &&
-          st.max_speed < e_.at_rest.max_speed) {
-        rec.end_reason = "at_rest";
+      if (k % check_steps == 0 && k > 0) {
+        const dem::Stats st = sim.stats();
+        if (hooks.check) hooks.check(sim);
+        double fraction = static_cast<double>(k) / max_steps;
+        if (feeding && feed_->total()) {
+          // The cost of a step grows with the particles in: the work done by fill fraction f
+          // is about f^2 of the whole fill's.
+          const double f = double(feed_->inserted()) / feed_->total();
+          fraction = f * f;
+        }
+        progress_.update(ph.name, sim.time(), st.particles, st.kinetic_energy, std::min(1.0, fraction));
+        if (ph.until == "at_rest" && k >= min_steps && st.mean_speed < e_.at_rest.mean_speed &&
+            st.max_speed < e_.at_rest.max_speed) {
+          rec.end_reason = "at_rest";
+          break;
+        }
+        if (k < max_steps && hooks.checkpoint) {
+          PhaseProgress pr;
+          pr.index = index;
+          pr.rec = rec;
+          pr.start_step = s0;
+          pr.start_builds = b0;
+          pr.build_seconds = sim.neighbour_build_seconds() - bs0;
+          pr.particle_steps = psteps;
+          pr.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_wall0).count();
+          pr.done_step = done_step;
+          pr.last_snapshot_step = last_snapshot_step_;
+          hooks.checkpoint(pr);
+        }
+      }
+      if (k >= max_steps) {
+        rec.end_reason = ph.until == "time" ? "time" : "max_time";
         break;
       }
     }
-    if (k >= max_steps) {
-      rec.end_reason = ph.until == "time" ? "time" : "max_time";
-      break;
-    }
+    events_done = false;
     // Step to the next event.
     std::int64_t next = s0 + max_steps;
     next = std::min(next, s0 + (k / check_steps + 1) * check_steps);

@@ -2,7 +2,8 @@
 // the phase sequence run on it: each phase starts (switching wall groups off), steps in
 // chunks between events (insertion batches, at-rest checks every at_rest.check_interval,
 // snapshots every output.snapshot_interval), and ends by its rule or its max_time. Events
-// fall on whole steps counted from the run's start, so a restarted run meets the same events.
+// fall on whole steps counted from the run's start, so a restarted run meets the same events;
+// a phase can also be resumed mid-way from a checkpoint (PhaseProgress).
 #pragma once
 #include <functional>
 #include <map>
@@ -38,6 +39,21 @@ struct PhaseRecord {
   std::size_t pairs_end = 0;           // listed pairs at the phase's end
   double charge_in_time = -1;  // charge_in phases: when the last batch went in
   nlohmann::json to_json() const;
+  static PhaseRecord from_json(const nlohmann::json& j);  // inverse of to_json (checkpoints)
+};
+
+/// A phase part-way through: what a checkpoint keeps so that the phase, resumed, meets the
+/// same events at the same steps as the continuous run and ends with the same record.
+struct PhaseProgress {
+  std::size_t index = 0;               // the phase in the experiment's sequence
+  PhaseRecord rec;                     // start point and charge-in time so far
+  std::int64_t start_step = 0, start_builds = 0;
+  double build_seconds = 0;            // wall seconds of list builds in the phase so far
+  double particle_steps = 0, wall_seconds = 0;  // so far
+  std::int64_t done_step = -1;         // charge_in: the step at which the last batch went in
+  std::int64_t last_snapshot_step = -1;
+  nlohmann::json to_json() const;
+  static PhaseProgress from_json(const nlohmann::json& j);
 };
 
 struct Scenario {
@@ -70,6 +86,8 @@ Scenario build_scenario(const Experiment& e, int threads);
 void request_stop();
 /// Whether request_stop() was called (e.g. by a SIGINT handler): long waits poll it.
 bool stop_requested();
+/// Forget a stop request (a process that goes on after an interrupted run, e.g. a test).
+void clear_stop_request();
 /// SIGINT and SIGTERM call request_stop(): the run stops at its next chunk (or stops LIGGGHTS),
 /// throws, and its partial run folder is removed. For commands that poll stop_requested().
 void stop_on_signals();
@@ -80,13 +98,18 @@ std::int64_t steps_in(double interval, double dt);
 struct SequenceHooks {
   std::function<void(const dem::Simulation&)> snapshot;  // at multiples of output.snapshot_interval
   std::function<void(const dem::Simulation&)> check;     // at each at-rest check
+  /// After each at-rest check that did not end the phase, before the next steps: the moment a
+  /// checkpoint may be taken (the hook decides whether to write one).
+  std::function<void(const PhaseProgress&)> checkpoint;
 };
 
 class SequenceRunner {
  public:
   SequenceRunner(const Experiment& e, Scenario& sc, BoxInserter* feed, Progress& progress);
-  /// Run phase `index` of the experiment's sequence from the simulation's current state.
-  PhaseRecord run_phase(std::size_t index, const SequenceHooks& hooks);
+  /// Run phase `index` of the experiment's sequence from the simulation's current state, or,
+  /// with `resume`, continue the phase from the checkpoint hook's point (the simulation and the
+  /// feed restored to that moment).
+  PhaseRecord run_phase(std::size_t index, const SequenceHooks& hooks, const PhaseProgress* resume = nullptr);
   PhasePoint point() const;
 
  private:

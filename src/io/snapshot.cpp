@@ -52,10 +52,18 @@ fs::path temp_beside(const fs::path& p) {
 }
 }  // namespace
 
-SnapshotWriter::SnapshotWriter(fs::path h5, fs::path xdmf, Mode mode) : h5_(std::move(h5)), xdmf_(std::move(xdmf)) {
+SnapshotWriter::SnapshotWriter(fs::path h5, fs::path xdmf, Mode mode, std::size_t keep_frames)
+    : h5_(std::move(h5)), xdmf_(std::move(xdmf)) {
   if (h5_.has_parent_path()) fs::create_directories(h5_.parent_path());
   if (mode == Mode::Append && fs::exists(h5_)) {
     infos_ = snapshot_frame_infos(h5_);
+    if (infos_.size() > keep_frames) {
+      h5::Handle file = h5::open_file(h5_, true, "snapshot");
+      for (std::size_t k = keep_frames; k < infos_.size(); ++k)
+        if (H5Ldelete(file, frame_group_name(k).c_str(), H5P_DEFAULT) < 0)
+          throw InputError("snapshot = " + h5_.string() + ": frame " + std::to_string(k) + " cannot be removed");
+      infos_.resize(keep_frames);
+    }
     frames_ = infos_.size();
   } else {
     h5::Handle f = h5::create_file(h5_);

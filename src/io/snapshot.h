@@ -19,8 +19,10 @@ class SnapshotWriter {
  public:
   enum class Mode { Truncate, Append };
   /// Truncate: start a new file (replacing an old one). Append: continue an existing file
-  /// (for restarts; a missing file is created).
-  SnapshotWriter(std::filesystem::path h5, std::filesystem::path xdmf, Mode mode = Mode::Truncate);
+  /// (for restarts; a missing file is created), keeping at most its first `keep_frames` frames
+  /// (a run resumed from a checkpoint drops the frames written after the checkpoint).
+  SnapshotWriter(std::filesystem::path h5, std::filesystem::path xdmf, Mode mode = Mode::Truncate,
+                 std::size_t keep_frames = static_cast<std::size_t>(-1));
   void write(const ParticleFrame& f);
   std::size_t frames() const { return frames_; }
   const std::filesystem::path& h5_path() const { return h5_; }

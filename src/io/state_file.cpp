@@ -2,7 +2,8 @@
 // Layout: root attributes format="cargoslip-state", version, time, step, next_id, builds,
 // wall_time_at_build, lost; group /particles (x, v, omega, f, torque: N x 3; radius, mass,
 // inv_mass, inv_inertia: N; id int64; material int32); /x_at_build (M x 3);
-// /contacts (a, b: K int64; history: K x 6 = shear xyz, roll xyz); /wall_active (uint8).
+// /contacts (a, b: K int64; history: K x 6 = shear xyz, roll xyz); /wall_active (uint8);
+// optional /attachment (uint8 bytes: a checkpoint's sequence state, JSON).
 #include "io/state_file.h"
 
 #include <unistd.h>
@@ -19,7 +20,7 @@ constexpr std::int64_t kMagic = 0x63737374617465;  // "csstate"
 constexpr std::int64_t kVersion = 1;
 }  // namespace
 
-void save_state(const fs::path& path, const EngineState& s) {
+void save_state(const fs::path& path, const EngineState& s, const std::string& attachment) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   fs::path tmp = path;
   tmp += ".tmp." + std::to_string(::getpid());
@@ -68,6 +69,8 @@ void save_state(const fs::path& path, const EngineState& s) {
     }
     std::vector<std::uint8_t> wa(s.wall_active.begin(), s.wall_active.end());
     h5::write_uint8(f, "wall_active", wa.data(), wa.size());
+    if (!attachment.empty())
+      h5::write_uint8(f, "attachment", reinterpret_cast<const std::uint8_t*>(attachment.data()), attachment.size());
   } catch (...) {
     std::error_code ec;
     fs::remove(tmp, ec);
@@ -82,7 +85,7 @@ bool is_state_file(const fs::path& path) {
   return h5::has_attr(f, "cargoslip_state") && h5::read_attr_int64(f, "cargoslip_state") == kMagic;
 }
 
-EngineState load_state(const fs::path& path) {
+EngineState load_state(const fs::path& path, std::string* attachment) {
   h5::Handle f = h5::open_file(path, false, "state");
   const std::string where = "state " + path.string();
   if (!h5::has_attr(f, "cargoslip_state") || h5::read_attr_int64(f, "cargoslip_state") != kMagic)
@@ -138,6 +141,13 @@ EngineState load_state(const fs::path& path) {
   }
   auto wa = h5::read_uint8(f, "wall_active", where);
   s.wall_active.assign(wa.begin(), wa.end());
+  if (attachment) {
+    attachment->clear();
+    if (h5::exists(f, "attachment")) {
+      auto bytes = h5::read_uint8(f, "attachment", where);
+      attachment->assign(bytes.begin(), bytes.end());
+    }
+  }
   return s;
 }
 

@@ -80,3 +80,39 @@ TEST(Restart, DroppingTheHistoryChangesTheRun) {
   for (std::size_t i = 0; i < a.particles().size(); ++i) diff += (a.particles().x[i] - b.particles().x[i]).norm();
   EXPECT_GT(diff, 0.0);
 }
+
+TEST(Restart, StateSavedRightAfterAnInsertionKeepsTheHistories) {
+  // A particle added between steps makes the next step build its list afresh; a state saved at
+  // that moment (a checkpoint that falls on an insertion) must still carry the contact histories
+  // of the pairs listed so far, and continue bit for bit.
+  MaterialTable t = test::table(0.3, 0.7, 0.6);
+  Simulation a(settings(), t);
+  build(a);
+  fill(a);
+  a.step(3000);
+  a.add_particle(Vec3(0.2, 0.15, 0.6), Vec3::Zero(), Vec3::Zero(), 0.025, 0);
+  const EngineState mid = a.save_state();
+  ASSERT_TRUE(mid.x_at_build.empty());  // the case under test: the list is due for a build
+  ASSERT_FALSE(mid.contacts.empty());
+  // Saved again straight after a load (before any step), the histories are still there.
+  {
+    Simulation c(settings(), t);
+    build(c);
+    c.load_state(mid);
+    EXPECT_EQ(c.save_state().contacts.size(), mid.contacts.size());
+  }
+  a.step(3000);
+
+  Simulation b(settings(), t);
+  build(b);
+  b.load_state(mid);
+  b.step(3000);
+  ASSERT_EQ(a.particles().size(), b.particles().size());
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    ASSERT_EQ(a.particles().id[i], b.particles().id[i]);
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_EQ(a.particles().x[i][c], b.particles().x[i][c]) << "particle " << i;
+      ASSERT_EQ(a.particles().omega[i][c], b.particles().omega[i][c]) << "particle " << i;
+    }
+  }
+}

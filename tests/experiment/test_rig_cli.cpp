@@ -10,6 +10,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "common/files.h"
 #include "test_helpers.h"
 
@@ -108,4 +110,68 @@ TEST(RigCli, InterruptedRunLeavesNoFolder) {
   EXPECT_EQ(WEXITSTATUS(status), 1);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_FALSE(fs::exists(partial));
+}
+
+TEST(RigCli, KilledRunWithCheckpointsResumesToTheUninterruptedSummary) {
+  const std::string exp = (cs::test::experiments_dir() / "rig-test.toml").string();
+  const fs::path out = scratch() / "ckpt", ref = scratch() / "ckpt-ref";
+  const fs::path partial = out.string() + ".partial";
+  fs::remove_all(out);
+  fs::remove_all(partial);
+  fs::remove_all(ref);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl(CARGOSLIP_BINARY, CARGOSLIP_BINARY, "rig", exp.c_str(), "--mu-s", "0.7", "--mu-r", "0.6", "--quiet",
+            "--threads", "1", "--no-snapshots", "--checkpoint-every", "0", "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  for (int k = 0; k < 500 && !fs::exists(partial / "checkpoint.h5"); ++k) ::usleep(10000);
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 1) << "the run ended before the stop";
+  EXPECT_FALSE(fs::exists(out));
+  ASSERT_TRUE(fs::exists(partial / "checkpoint.h5"));  // kept for --resume
+
+  // Resuming with other options is refused and leaves the checkpoint alone.
+  Result other = cargoslip("rig " + exp + " --mu-s 0.5 --mu-r 0.6 --quiet --threads 1 --no-snapshots --resume --out " +
+                           out.string());
+  EXPECT_EQ(other.status, 2);
+  EXPECT_NE(other.err.find("other inputs"), std::string::npos) << other.err;
+  EXPECT_TRUE(fs::exists(partial / "checkpoint.h5"));
+
+  Result resumed = cargoslip("rig " + exp + " --mu-s 0.7 --mu-r 0.6 --quiet --threads 1 --no-snapshots --resume --json --out " +
+                             out.string());
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  Result plain = cargoslip("rig " + exp + " --mu-s 0.7 --mu-r 0.6 --quiet --threads 1 --no-snapshots --json --out " +
+                           ref.string());
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  const auto a = nlohmann::json::parse(resumed.out), b = nlohmann::json::parse(plain.out);
+  EXPECT_EQ(a.at("checkpoints").at("resumes"), 1);
+  for (const char* k : {"angles", "settled_angles", "middle_mass_kg", "discharge_time_s", "accounting", "gate_open_time_s"})
+    EXPECT_EQ(a.at(k), b.at(k)) << k;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(partial));
+  fs::remove_all(out);
+  fs::remove_all(ref);
+}
+
+TEST(RigCli, BadCheckpointOptionsAreErrors) {
+  const std::string exp = (cs::test::experiments_dir() / "rig-test.toml").string();
+  const fs::path out = scratch() / "no-ckpt";
+  fs::remove_all(out);
+  Result r = cargoslip("rig " + exp + " --mu-s 0.7 --mu-r 0.6 --quiet --resume --out " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--resume"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no checkpoint"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  Result n = cargoslip("rig " + exp + " --mu-s 0.7 --mu-r 0.6 --quiet --checkpoint-every -1 --out " + out.string());
+  EXPECT_EQ(n.status, 2);
+  EXPECT_NE(n.err.find("--checkpoint-every"), std::string::npos) << n.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
 }

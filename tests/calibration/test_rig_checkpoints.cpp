@@ -1,0 +1,67 @@
+// cargoslip calibration tests: the rig evaluator's checkpoints. An evaluation stopped part-way
+// (as a killed calibration's) leaves its checkpoint; asked again, the evaluator resumes it, and
+// the result is the one an uninterrupted evaluation gives, to the last bit.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <unistd.h>
+
+#include "calibration/rig/rig_evaluator.h"
+#include "common/error.h"
+
+using namespace cs::calib;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kRig = std::string(CARGOSLIP_SOURCE_DIR) + "/experiments/rig-test.toml";
+
+std::size_t partial_checkpoints(const fs::path& dir) {
+  std::size_t n = 0;
+  if (!fs::exists(dir)) return 0;
+  for (const auto& e : fs::directory_iterator(dir)) n += fs::exists(e.path() / "checkpoint.h5");
+  return n;
+}
+}  // namespace
+
+TEST(RigEvaluatorCheckpoints, AStoppedEvaluationResumesToTheUninterruptedResult) {
+  EvalRequest req;
+  req.params = {{"mu_s", 0.7}, {"mu_r", 0.6}};
+  req.seed = 3;
+  const EvalResult plain = make_rig_evaluator(kRig, 1)->evaluate(req);
+  ASSERT_EQ(plain.status, EvalResult::Status::ok) << plain.message;
+
+  const fs::path dir = fs::temp_directory_path() / ("cs_eval_ckpt_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  auto ev = make_rig_evaluator(kRig, 1);
+  ev->set_checkpoints(dir.string(), 0);  // a checkpoint at every at-rest check
+  // Stop the run once its first checkpoints are on disk (what a kill does to a calibration).
+  std::atomic<bool> done{false};
+  std::thread watcher([&] {
+    while (!done && partial_checkpoints(dir) == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    cs::experiment::request_stop();
+  });
+  const EvalResult stopped = ev->evaluate(req);
+  done = true;
+  watcher.join();
+  cs::experiment::clear_stop_request();
+  ASSERT_EQ(stopped.status, EvalResult::Status::failed) << "the run ended before the stop";
+  ASSERT_EQ(partial_checkpoints(dir), 1u);
+
+  const EvalResult resumed = ev->evaluate(req);
+  ASSERT_EQ(resumed.status, EvalResult::Status::ok) << resumed.message;
+  EXPECT_EQ(resumed.values, plain.values);
+  EXPECT_EQ(resumed.not_measurable, plain.not_measurable);
+  EXPECT_EQ(partial_checkpoints(dir), 0u);  // a finished evaluation leaves nothing behind
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
+}
+
+TEST(RigEvaluatorCheckpoints, ANegativeIntervalIsAnError) {
+  auto ev = make_rig_evaluator(kRig, 1);
+  EXPECT_THROW(ev->set_checkpoints("/tmp/x", -5), cs::InputError);
+}
