@@ -447,7 +447,6 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
   }
 
   // First index of every pair, and the history carried over from the last build.
-  const std::size_t np = pair_j_.size();
 #pragma omp parallel for schedule(static) num_threads(T)
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t k = row_[i]; k < row_[i + 1]; ++k) {
