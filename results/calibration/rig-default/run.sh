@@ -4,7 +4,8 @@
 # Target: experiments/measured/rig-default.toml (one run of experiments/rig.toml at the known
 # (mu_s, mu_r) = (0.7, 0.6), seed 3; the search's seeds start at 101). Every finished DEM run goes
 # into the run database runs/rig-default.h5 (not committed: it grows by one record per run); a
-# killed calibration rerun with the same command repeats no finished run. JOBS runs at once,
+# killed calibration rerun with the same command repeats no finished run, and resumes the run it
+# was in from its last checkpoint (runs/rig-default.h5.checkpoints/, every 600 s). JOBS runs at once,
 # THREADS threads each (default 1 x 1: one core, leaving the other to the user).
 set -uo pipefail
 cd "$(dirname "$0")/../../.."
