@@ -35,6 +35,17 @@ void fill(Simulation& sim) {
         sim.add_particle(Vec3(0.03 + 0.055 * i + 0.004 * rnd(), 0.03 + 0.055 * j + 0.004 * rnd(), 0.03 + 0.06 * k),
                          Vec3(rnd() - 0.5, rnd() - 0.5, 0), Vec3::Zero(), 0.025, 0);
 }
+// Same particles, same order, positions and spins equal to the last bit.
+void expect_same_particles(const Simulation& a, const Simulation& b) {
+  ASSERT_EQ(a.particles().size(), b.particles().size());
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    ASSERT_EQ(a.particles().id[i], b.particles().id[i]);
+    for (int c = 0; c < 3; ++c) {
+      ASSERT_EQ(a.particles().x[i][c], b.particles().x[i][c]) << "particle " << i;
+      ASSERT_EQ(a.particles().omega[i][c], b.particles().omega[i][c]) << "particle " << i;
+    }
+  }
+}
 }  // namespace
 
 TEST(Restart, SavedStateContinuesBitForBit) {
@@ -51,15 +62,8 @@ TEST(Restart, SavedStateContinuesBitForBit) {
   build(b);
   b.load_state(mid);
   b.step(3000);
-  ASSERT_EQ(a.particles().size(), b.particles().size());
+  expect_same_particles(a, b);
   EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds());
-  for (std::size_t i = 0; i < a.particles().size(); ++i) {
-    ASSERT_EQ(a.particles().id[i], b.particles().id[i]);
-    for (int c = 0; c < 3; ++c) {
-      ASSERT_EQ(a.particles().x[i][c], b.particles().x[i][c]) << "particle " << i;
-      ASSERT_EQ(a.particles().omega[i][c], b.particles().omega[i][c]) << "particle " << i;
-    }
-  }
 }
 
 TEST(Restart, DroppingTheHistoryChangesTheRun) {
@@ -107,12 +111,5 @@ TEST(Restart, StateSavedRightAfterAnInsertionKeepsTheHistories) {
   build(b);
   b.load_state(mid);
   b.step(3000);
-  ASSERT_EQ(a.particles().size(), b.particles().size());
-  for (std::size_t i = 0; i < a.particles().size(); ++i) {
-    ASSERT_EQ(a.particles().id[i], b.particles().id[i]);
-    for (int c = 0; c < 3; ++c) {
-      ASSERT_EQ(a.particles().x[i][c], b.particles().x[i][c]) << "particle " << i;
-      ASSERT_EQ(a.particles().omega[i][c], b.particles().omega[i][c]) << "particle " << i;
-    }
-  }
+  expect_same_particles(a, b);
 }

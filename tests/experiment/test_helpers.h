@@ -1,11 +1,15 @@
 // Shared helpers of the experiment tests: the repository's experiment files and text edits.
 #pragma once
+#include <gtest/gtest.h>
+
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 
 #include "common/files.h"
 #include "common/version.h"
+#include "dem/simulation.h"
 
 namespace cs::test {
 
@@ -19,6 +23,24 @@ inline std::string replace_once(std::string s, const std::string& from, const st
   if (k == std::string::npos) throw std::logic_error("test edit: '" + from + "' not found");
   if (s.find(from, k + 1) != std::string::npos) throw std::logic_error("test edit: '" + from + "' not unique");
   return s.replace(k, from.size(), to);
+}
+
+template <class T>
+bool bitwise_equal(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+/// Two engine states at the same step with the same particles, positions, velocities and spins
+/// to the last bit (a restarted or resumed run against the continuous one).
+inline void expect_bitwise_same_state(const cs::dem::EngineState& c, const cs::dem::EngineState& r) {
+  const auto &a = c.particles, &b = r.particles;
+  EXPECT_EQ(c.step, r.step);
+  EXPECT_EQ(c.time, r.time);
+  EXPECT_TRUE(bitwise_equal(a.id, b.id));
+  EXPECT_TRUE(bitwise_equal(a.x, b.x));
+  EXPECT_TRUE(bitwise_equal(a.v, b.v));
+  EXPECT_TRUE(bitwise_equal(a.omega, b.omega));
+  EXPECT_TRUE(bitwise_equal(a.radius, b.radius));
 }
 
 }  // namespace cs::test

@@ -3,7 +3,6 @@
 // continuous run ends, with the same phase records and measurements; bad resumes are errors.
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <filesystem>
 #include <unistd.h>
 
@@ -16,11 +15,6 @@ using namespace cs::experiment;
 namespace fs = std::filesystem;
 
 namespace {
-
-template <class T>
-bool bitwise_equal(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
 
 RigOverrides overrides() {
   RigOverrides o;
@@ -83,13 +77,7 @@ RigOutcome resume(const fs::path& out, bool snapshots) {
 
 void expect_same_end(const RigOutcome& c, const RigOutcome& r) {
   ASSERT_TRUE(c.final_state && r.final_state);
-  const auto &a = c.final_state->particles, &b = r.final_state->particles;
-  EXPECT_EQ(c.final_state->step, r.final_state->step);
-  EXPECT_EQ(c.final_state->time, r.final_state->time);
-  EXPECT_TRUE(bitwise_equal(a.id, b.id));
-  EXPECT_TRUE(bitwise_equal(a.x, b.x));
-  EXPECT_TRUE(bitwise_equal(a.v, b.v));
-  EXPECT_TRUE(bitwise_equal(a.omega, b.omega));
+  cs::test::expect_bitwise_same_state(*c.final_state, *r.final_state);
   ASSERT_EQ(c.phases.size(), r.phases.size());
   for (std::size_t i = 0; i < c.phases.size(); ++i) {
     EXPECT_EQ(c.phases[i].name, r.phases[i].name);

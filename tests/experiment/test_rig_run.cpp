@@ -40,11 +40,6 @@ const Runs& runs() {
   return *r;
 }
 
-template <class T>
-bool bitwise_equal(const std::vector<T>& a, const std::vector<T>& b) {
-  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
-}
-
 }  // namespace
 
 TEST(RigRun, AllParticlesAccountedFor) {
@@ -106,14 +101,7 @@ TEST(RigRun, RestartFromSettledStateIsBitIdentical) {
   ASSERT_TRUE(c.final_state && r.final_state);
   ASSERT_EQ(r.phases.size(), 1u);  // only the discharge was run
   EXPECT_EQ(r.phases[0].name, "discharge");
-  const auto &a = c.final_state->particles, &b = r.final_state->particles;
-  EXPECT_EQ(c.final_state->step, r.final_state->step);
-  EXPECT_EQ(c.final_state->time, r.final_state->time);
-  EXPECT_TRUE(bitwise_equal(a.id, b.id));
-  EXPECT_TRUE(bitwise_equal(a.x, b.x));
-  EXPECT_TRUE(bitwise_equal(a.v, b.v));
-  EXPECT_TRUE(bitwise_equal(a.omega, b.omega));
-  EXPECT_TRUE(bitwise_equal(a.radius, b.radius));
+  cs::test::expect_bitwise_same_state(*c.final_state, *r.final_state);
   EXPECT_EQ(c.accounting.middle_chamber, r.accounting.middle_chamber);
   EXPECT_EQ(c.discharge_time_s, r.discharge_time_s);
 }
