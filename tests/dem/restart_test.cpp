@@ -1,6 +1,8 @@
 // save_state / load_state continue a run bit for bit, contact history included.
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "helpers.h"
 
 using namespace cs::dem;
@@ -35,6 +37,23 @@ void fill(Simulation& sim) {
         sim.add_particle(Vec3(0.03 + 0.055 * i + 0.004 * rnd(), 0.03 + 0.055 * j + 0.004 * rnd(), 0.03 + 0.06 * k),
                          Vec3(rnd() - 0.5, rnd() - 0.5, 0), Vec3::Zero(), 0.025, 0);
 }
+// The box filled and stepped 3000 steps: particles in contact with each other and the walls.
+std::unique_ptr<Simulation> settled_bed(const MaterialTable& t) {
+  auto a = std::make_unique<Simulation>(settings(), t);
+  build(*a);
+  fill(*a);
+  a->step(3000);
+  return a;
+}
+
+// A fresh engine with the same walls, continuing from `mid`.
+std::unique_ptr<Simulation> loaded(const MaterialTable& t, const EngineState& mid) {
+  auto b = std::make_unique<Simulation>(settings(), t);
+  build(*b);
+  b->load_state(mid);
+  return b;
+}
+
 // Same particles, same order, positions and spins equal to the last bit.
 void expect_same_particles(const Simulation& a, const Simulation& b) {
   ASSERT_EQ(a.particles().size(), b.particles().size());
@@ -50,17 +69,14 @@ void expect_same_particles(const Simulation& a, const Simulation& b) {
 
 TEST(Restart, SavedStateContinuesBitForBit) {
   MaterialTable t = test::table(0.3, 0.7, 0.6);
-  Simulation a(settings(), t);
-  build(a);
-  fill(a);
-  a.step(3000);
+  auto bed = settled_bed(t);
+  Simulation& a = *bed;
   const EngineState mid = a.save_state();
   ASSERT_FALSE(mid.contacts.empty());
   a.step(3000);
 
-  Simulation b(settings(), t);
-  build(b);
-  b.load_state(mid);
+  auto run_b = loaded(t, mid);
+  Simulation& b = *run_b;
   b.step(3000);
   expect_same_particles(a, b);
   EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds());
@@ -69,16 +85,13 @@ TEST(Restart, SavedStateContinuesBitForBit) {
 TEST(Restart, DroppingTheHistoryChangesTheRun) {
   // The history matters (so the bit-identity above is a real check).
   MaterialTable t = test::table(0.3, 0.7, 0.6);
-  Simulation a(settings(), t);
-  build(a);
-  fill(a);
-  a.step(3000);
+  auto bed = settled_bed(t);
+  Simulation& a = *bed;
   EngineState mid = a.save_state();
   a.step(3000);
   mid.contacts.clear();
-  Simulation b(settings(), t);
-  build(b);
-  b.load_state(mid);
+  auto run_b = loaded(t, mid);
+  Simulation& b = *run_b;
   b.step(3000);
   double diff = 0;
   for (std::size_t i = 0; i < a.particles().size(); ++i) diff += (a.particles().x[i] - b.particles().x[i]).norm();
@@ -90,26 +103,20 @@ TEST(Restart, StateSavedRightAfterAnInsertionKeepsTheHistories) {
   // that moment (a checkpoint that falls on an insertion) must still carry the contact histories
   // of the pairs listed so far, and continue bit for bit.
   MaterialTable t = test::table(0.3, 0.7, 0.6);
-  Simulation a(settings(), t);
-  build(a);
-  fill(a);
-  a.step(3000);
+  auto bed = settled_bed(t);
+  Simulation& a = *bed;
   a.add_particle(Vec3(0.2, 0.15, 0.6), Vec3::Zero(), Vec3::Zero(), 0.025, 0);
   const EngineState mid = a.save_state();
   ASSERT_TRUE(mid.x_at_build.empty());  // the case under test: the list is due for a build
   ASSERT_FALSE(mid.contacts.empty());
   // Saved again straight after a load (before any step), the histories are still there.
   {
-    Simulation c(settings(), t);
-    build(c);
-    c.load_state(mid);
-    EXPECT_EQ(c.save_state().contacts.size(), mid.contacts.size());
+      EXPECT_EQ(loaded(t, mid)->save_state().contacts.size(), mid.contacts.size());
   }
   a.step(3000);
 
-  Simulation b(settings(), t);
-  build(b);
-  b.load_state(mid);
+  auto run_b = loaded(t, mid);
+  Simulation& b = *run_b;
   b.step(3000);
   expect_same_particles(a, b);
 }
