@@ -259,6 +259,13 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
     wall_before = ckpt.at("wall_seconds").get<double>();
     cpu_before = ckpt.at("cpu_seconds").get<double>();
   }
+  // A run restarted from a saved state says so in its summary (and a checkpoint of it keeps that).
+  nlohmann::json restarted_from = nullptr;
+  if (restarting)
+    restarted_from = {{"file", opt.restart_file ? opt.restart_file->string() : ""},
+                      {"after_phase", opt.restart_after},
+                      {"time_s", restart->time}};
+  if (resume_at) restarted_from = ckpt.at("restarted_from");
   // Checkpoints: everything above the engine that the rest of the run reads.
   auto last_checkpoint = std::chrono::steady_clock::now();
   int checkpoints = 0;
@@ -285,6 +292,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
       c["status"] = out.status;
       c["settled_angles"] = out.settled_angles ? *out.settled_angles : nlohmann::json(nullptr);
       c["state_file"] = state_file;
+      c["restarted_from"] = restarted_from;
       c["resumes"] = resumes;
       c["wall_seconds"] = wall_before + std::chrono::duration<double>(now - t0).count();
       c["cpu_seconds"] = cpu_before + static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
@@ -363,10 +371,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   j["cpu_seconds"] = cpu_before + static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   j["particle_steps"] = out.particle_steps;
   j["particle_steps_per_s"] = out.particle_steps_per_s;
-  j["restarted_from"] = restarting ? nlohmann::json{{"file", opt.restart_file ? opt.restart_file->string() : ""},
-                                                    {"after_phase", opt.restart_after},
-                                                    {"time_s", restart->time}}
-                                   : nlohmann::json(nullptr);
+  j["restarted_from"] = restarted_from;
   j["checkpoints"] = {{"written", checkpoints},
                       {"every_s", opt.checkpoint_every ? nlohmann::json(*opt.checkpoint_every) : nlohmann::json(nullptr)},
                       {"resumes", resumes}};
