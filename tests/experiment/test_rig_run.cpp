@@ -105,3 +105,32 @@ TEST(RigRun, RestartFromSettledStateIsBitIdentical) {
   EXPECT_EQ(c.accounting.middle_chamber, r.accounting.middle_chamber);
   EXPECT_EQ(c.discharge_time_s, r.discharge_time_s);
 }
+
+TEST(RigRun, RestartFromTheEndOfTheFillIsBitIdentical) {
+  // The fill ends on the step its last batch goes in, when the engine's list is due for a build:
+  // the state saved there must still carry the contact histories (it once did not).
+  const auto& c = runs().continuous;
+  RigOverrides o;
+  o.mu_s = 0.7;
+  o.mu_r = 0.6;
+  o.threads = 1;
+  RunOptions opt;
+  opt.quiet = true;
+  opt.keep_states = true;
+  opt.save_state_after = "fill";
+  const RigOutcome with_fill_state = run_rig(runs().e, o, opt);
+  ASSERT_TRUE(with_fill_state.saved_state);
+  EXPECT_TRUE(with_fill_state.saved_state->x_at_build.empty());  // the case under test
+  EXPECT_FALSE(with_fill_state.saved_state->contacts.empty());
+  RunOptions ropt;
+  ropt.quiet = true;
+  ropt.keep_states = true;
+  ropt.save_state_after = "";
+  ropt.restart = &*with_fill_state.saved_state;
+  ropt.restart_after = "fill";
+  const RigOutcome r = run_rig(runs().e, o, ropt);
+  ASSERT_TRUE(c.final_state && r.final_state);
+  ASSERT_EQ(r.phases.size(), 2u);  // settle and discharge
+  cs::test::expect_bitwise_same_state(*c.final_state, *r.final_state);
+  EXPECT_EQ(c.discharge_time_s, r.discharge_time_s);
+}
