@@ -172,6 +172,20 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   if (opt.out_dir) folder.emplace(*opt.out_dir, opt.resume ? RunFolder::Start::Continue : RunFolder::Start::Fresh);
   const std::string as_run = to_toml(e, "");
 
+  // What the sequence keeps above the engine (restored from a checkpoint on --resume).
+  // The bottom chamber's particle count at every at-rest check after the gate opens.
+  std::vector<std::pair<double, std::size_t>> bottom_count;
+  bool watching_discharge = false;
+  std::string state_file;
+  int resumes = 0;
+  double wall_before = 0, cpu_before = 0;
+  // A run restarted from a saved state says so in its summary (and a checkpoint of it keeps that).
+  nlohmann::json restarted_from = nullptr;
+  if (restarting)
+    restarted_from = {{"file", opt.restart_file ? opt.restart_file->string() : ""},
+                      {"after_phase", opt.restart_after},
+                      {"time_s", restart->time}};
+
   // A resumed run: the checkpoint's engine state and sequence state.
   dem::EngineState ckpt_state;
   nlohmann::json ckpt;
@@ -182,21 +196,38 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
     const std::string where = checkpoint_path(*opt.out_dir).string();
     try {
       ckpt = nlohmann::json::parse(text);
-    } catch (const std::exception&) {
-      throw InputError("--resume " + where + ": the checkpoint holds no readable sequence state");
+      if (ckpt.value("format", "") != "cargoslip-rig-checkpoint")
+        throw InputError("--resume " + where + ": not a rig checkpoint");
+      if (ckpt.at("experiment_as_run").get<std::string>() != as_run) {
+        const auto& p = ckpt.at("parameters");
+        std::ostringstream os;
+        os << "the checkpoint was written for other inputs (its mu_s " << p.at("mu_s") << ", mu_r " << p.at("mu_r")
+           << ", seed " << p.at("seed") << ", threads " << p.at("threads") << ", experiment " << p.at("experiment")
+           << "); give the same experiment and options, or another --out";
+        throw InputError("--resume " + where + ": " + os.str());
+      }
+      resume_at = PhaseProgress::from_json(ckpt.at("phase"));
+      first = resume_at->index;
+      for (const auto& r : ckpt.at("phases_done")) out.phases.push_back(PhaseRecord::from_json(r));
+      for (const auto& tn : ckpt.at("bottom_count"))
+        bottom_count.emplace_back(tn.at(0).get<double>(), tn.at(1).get<std::size_t>());
+      watching_discharge = ckpt.at("watching_discharge").get<bool>();
+      out.gate_open_time_s = ckpt.at("gate_open_time_s").get<double>();
+      out.fill_time_s = ckpt.at("fill_time_s").get<double>();
+      out.status = ckpt.at("status").get<std::string>();
+      if (!ckpt.at("settled_angles").is_null()) out.settled_angles = ckpt.at("settled_angles");
+      state_file = ckpt.at("state_file").get<std::string>();
+      restarted_from = ckpt.at("restarted_from");
+      resumes = ckpt.at("resumes").get<int>() + 1;
+      wall_before = ckpt.at("wall_seconds").get<double>();
+      cpu_before = ckpt.at("cpu_seconds").get<double>();
+      ckpt.at("snapshot_frames").get<std::size_t>();
+    } catch (const nlohmann::json::exception& x) {
+      throw InputError("--resume " + where + ": the checkpoint's sequence state is damaged or incomplete (" +
+                       x.what() + ")");
     }
-    require(ckpt.value("format", "") == "cargoslip-rig-checkpoint", "--resume", where, "not a rig checkpoint");
-    if (ckpt.at("experiment_as_run").get<std::string>() != as_run) {
-      const auto& p = ckpt.at("parameters");
-      std::ostringstream os;
-      os << "the checkpoint was written for other inputs (its mu_s " << p.at("mu_s") << ", mu_r " << p.at("mu_r")
-         << ", seed " << p.at("seed") << ", threads " << p.at("threads") << ", experiment " << p.at("experiment")
-         << "); give the same experiment and options, or another --out";
-      throw InputError("--resume " + where + ": " + os.str());
-    }
-    resume_at = PhaseProgress::from_json(ckpt.at("phase"));
-    first = resume_at->index;
-    for (const auto& r : ckpt.at("phases_done")) out.phases.push_back(PhaseRecord::from_json(r));
+    if (resume_at->index >= e.phases.size())
+      throw InputError("--resume " + where + ": the checkpoint's phase is not in phases.sequence");
   }
 
   Scenario sc = build_scenario(e, e.threads);
@@ -221,7 +252,12 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   }
   if (resume_at) {
     sim.load_state(ckpt_state);
-    feed.restore(ckpt.at("feed"));
+    try {
+      feed.restore(ckpt.at("feed"));
+    } catch (const std::exception& x) {
+      throw InputError("--resume " + checkpoint_path(*opt.out_dir).string() + ": the feed's state cannot be read (" +
+                       x.what() + ")");
+    }
   }
   if (folder) {
     std::ostringstream hdr;
@@ -238,34 +274,9 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   SequenceRunner runner(e, sc, &feed, progress);
   SequenceHooks hooks;
   if (series) hooks.snapshot = [&](const dem::Simulation& s) { series->write(s.particles(), s.time()); };
-  // The bottom chamber's particle count at every at-rest check after the gate opens.
-  std::vector<std::pair<double, std::size_t>> bottom_count;
-  bool watching_discharge = false;
   hooks.check = [&](const dem::Simulation& s) {
     if (watching_discharge) bottom_count.emplace_back(s.time(), count_below(s.particles(), e.rig.z_middle_floor));
   };
-  std::string state_file;
-  int resumes = 0;
-  double wall_before = 0, cpu_before = 0;
-  if (resume_at) {
-    for (const auto& tn : ckpt.at("bottom_count")) bottom_count.emplace_back(tn.at(0).get<double>(), tn.at(1).get<std::size_t>());
-    watching_discharge = ckpt.at("watching_discharge").get<bool>();
-    out.gate_open_time_s = ckpt.at("gate_open_time_s").get<double>();
-    out.fill_time_s = ckpt.at("fill_time_s").get<double>();
-    out.status = ckpt.at("status").get<std::string>();
-    if (!ckpt.at("settled_angles").is_null()) out.settled_angles = ckpt.at("settled_angles");
-    state_file = ckpt.at("state_file").get<std::string>();
-    resumes = ckpt.at("resumes").get<int>() + 1;
-    wall_before = ckpt.at("wall_seconds").get<double>();
-    cpu_before = ckpt.at("cpu_seconds").get<double>();
-  }
-  // A run restarted from a saved state says so in its summary (and a checkpoint of it keeps that).
-  nlohmann::json restarted_from = nullptr;
-  if (restarting)
-    restarted_from = {{"file", opt.restart_file ? opt.restart_file->string() : ""},
-                      {"after_phase", opt.restart_after},
-                      {"time_s", restart->time}};
-  if (resume_at) restarted_from = ckpt.at("restarted_from");
   // Checkpoints: everything above the engine that the rest of the run reads.
   auto last_checkpoint = std::chrono::steady_clock::now();
   int checkpoints = 0;

@@ -8,6 +8,7 @@
 
 #include "common/error.h"
 #include "experiment/rig_run.h"
+#include "experiment/run_files.h"
 #include "io/snapshot.h"
 #include "test_helpers.h"
 
@@ -166,6 +167,17 @@ TEST(RigCheckpoint, BadResumesAreErrorsNamingTheCause) {
   }
   // The checkpoint is still there for the right resume.
   EXPECT_TRUE(fs::exists(checkpoint_path(out)));
+  // A damaged checkpoint (its sequence state incomplete) is an error naming it, not a crash.
+  {
+    const auto st = read_state_file(checkpoint_path(out));
+    write_state_file(checkpoint_path(out), st, R"({"format": "cargoslip-rig-checkpoint"})");
+    try {
+      run_rig(rig_test(), overrides(), opt);
+      FAIL() << "resume from a damaged checkpoint did not throw";
+    } catch (const cs::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("damaged"), std::string::npos) << e.what();
+    }
+  }
   // A negative interval, and checkpoints without a run folder.
   RunOptions neg;
   neg.quiet = true;
