@@ -2,7 +2,8 @@
 # Time-step study of a rig experiment: the outcome at several dt with replicate seeds.
 # Usage: results/rig/dt_study.sh EXPERIMENT "DT1 DT2 ..." "SEED1 SEED2 ..." OUTDIR [THREADS]
 # e.g.   results/rig/dt_study.sh experiments/rig-test.toml "1e-5 2e-5 5e-5 1e-4" "1 2 3 4 5" /tmp/dt-test 1
-# Each run writes OUTDIR/dt<DT>-seed<S>.json (summary.json); dt_study.py tabulates them.
+# Each run writes OUTDIR/dt<DT>-seed<S>.json (summary.json); dt_study.py tabulates them. Runs
+# already done are skipped; a run that was stopped resumes from its checkpoint (every 600 s).
 set -euo pipefail
 EXP=$1; DTS=$2; SEEDS=$3; OUT=$4; THREADS=${5:-1}
 BIN=${CARGOSLIP:-./build/cargoslip}
@@ -14,14 +15,19 @@ for dt in $DTS; do
   for s in $SEEDS; do
     j="$OUT/dt$dt-seed$s.json"
     [ -s "$j" ] && continue
+    # Each run checkpoints every 10 minutes; a run that was stopped or killed resumes from there.
+    resume=()
+    [ -f "$OUT/run-dt$dt-seed$s.partial/checkpoint.h5" ] && resume=(--resume)
     if "$BIN" rig "$f" --mu-s 0.7 --mu-r 0.6 --seed "$s" --threads "$THREADS" --no-snapshots --quiet --json \
-        --save-state-at none --out "$OUT/run-dt$dt-seed$s" > "$j.tmp"; then
+        --save-state-at none --checkpoint-every 600 "${resume[@]}" --out "$OUT/run-dt$dt-seed$s" > "$j.tmp"; then
       mv "$j.tmp" "$j"
       echo "dt $dt seed $s done" >&2
+      rm -rf "$OUT/run-dt$dt-seed$s"
     else
+      rc=$?
       rm -f "$j.tmp"
-      echo "dt $dt seed $s FAILED (exit $?)" >&2
+      echo "dt $dt seed $s FAILED or stopped (exit $rc); a checkpoint, if any, is kept in $OUT/run-dt$dt-seed$s.partial" >&2
+      exit $rc
     fi
-    rm -rf "$OUT/run-dt$dt-seed$s" "$OUT/run-dt$dt-seed$s.partial"
   done
 done
