@@ -69,9 +69,10 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
             std::snprintf(buf, sizeof buf, "%s=%.4g ", k.c_str(), v);
             p += buf;
           }
-          std::fprintf(stderr, "calibration: run %ld: %sseed=%llu %s (%.1f s)\n", new_.load(), p.c_str(),
+          std::fprintf(stderr, "calibration: run %ld: %sseed=%llu %s (%.1f s%s%s)\n", new_.load(), p.c_str(),
                        static_cast<unsigned long long>(rec.seed),
-                       rec.result.status == EvalResult::Status::ok ? "ok" : "FAILED", rec.result.wall_seconds);
+                       rec.result.status == EvalResult::Status::ok ? "ok" : "FAILED", rec.result.wall_seconds,
+                       rec.result.message.empty() ? "" : "; ", rec.result.message.c_str());
         }
       } catch (...) {
         std::lock_guard<std::mutex> g(err_mu);

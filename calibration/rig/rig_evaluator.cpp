@@ -52,7 +52,9 @@ class RigEvaluator final : public Evaluator {
       }
       if (!resumed) out = experiment::run_rig(experiment_, o, opt);
       if (folder) remove_folder(*folder);
-      return eval_result_from_outcome(out);
+      EvalResult r = eval_result_from_outcome(out);
+      if (resumed && r.message.empty()) r.message = "resumed from a checkpoint";
+      return r;
     } catch (const InputError&) {
       throw;  // bad parameters are the caller's error, not a failed run
     } catch (const std::exception& e) {
