@@ -280,10 +280,14 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   // Checkpoints: everything above the engine that the rest of the run reads.
   auto last_checkpoint = std::chrono::steady_clock::now();
   int checkpoints = 0;
-  if (folder && opt.checkpoint_every) {
+  // A resumed run goes on checkpointing at the interval it was started with, unless told otherwise.
+  std::optional<double> checkpoint_every = opt.checkpoint_every;
+  if (resume_at && !checkpoint_every && ckpt.contains("every_s") && ckpt["every_s"].is_number())
+    checkpoint_every = ckpt["every_s"].get<double>();
+  if (folder && checkpoint_every) {
     hooks.checkpoint = [&](const PhaseProgress& pr) {
       const auto now = std::chrono::steady_clock::now();
-      if (std::chrono::duration<double>(now - last_checkpoint).count() < *opt.checkpoint_every) return;
+      if (std::chrono::duration<double>(now - last_checkpoint).count() < *checkpoint_every) return;
       nlohmann::json c;
       c["format"] = "cargoslip-rig-checkpoint";
       c["version"] = 1;
@@ -305,6 +309,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
       c["state_file"] = state_file;
       c["restarted_from"] = restarted_from;
       c["resumes"] = resumes;
+      c["every_s"] = *checkpoint_every;
       c["wall_seconds"] = wall_before + std::chrono::duration<double>(now - t0).count();
       c["cpu_seconds"] = cpu_before + static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
       c["snapshot_frames"] = series ? series->frames() : 0;
@@ -384,7 +389,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   j["particle_steps_per_s"] = out.particle_steps_per_s;
   j["restarted_from"] = restarted_from;
   j["checkpoints"] = {{"written", checkpoints},
-                      {"every_s", opt.checkpoint_every ? nlohmann::json(*opt.checkpoint_every) : nlohmann::json(nullptr)},
+                      {"every_s", checkpoint_every ? nlohmann::json(*checkpoint_every) : nlohmann::json(nullptr)},
                       {"resumes", resumes}};
   if (folder) {
     std::error_code ec;

@@ -40,7 +40,8 @@ struct RunOptions {
   // contact histories, the phase's progress, the feed's generator, the measurements so far) to
   // <out>.partial/checkpoint.h5, and a run that is stopped or killed keeps its partial folder.
   // `resume` continues from that checkpoint bit for bit (same experiment, parameters, seed and
-  // threads, which it checks); the finished folder holds no checkpoint.
+  // threads, which it checks) and goes on checkpointing at the checkpoint's interval unless
+  // checkpoint_every is given; the finished folder holds no checkpoint.
   std::optional<double> checkpoint_every;
   bool resume = false;
   std::function<void()> after_checkpoint;  // called after each checkpoint is written (tests)

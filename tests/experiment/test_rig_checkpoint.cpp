@@ -116,6 +116,8 @@ TEST(RigCheckpoint, ResumedInMidFillEndsBitForBitWhereTheContinuousRunEnds) {
   EXPECT_FALSE(fs::exists(out / "checkpoint.h5"));
   EXPECT_FALSE(fs::exists(checkpoint_path(out)));
   EXPECT_EQ(r.summary.at("checkpoints").at("resumes").get<int>(), 1);
+  EXPECT_EQ(r.summary.at("checkpoints").at("every_s").get<double>(), 0.0);  // the interval it was started with
+  EXPECT_GT(r.summary.at("checkpoints").at("written").get<int>(), 0);
   EXPECT_EQ(r.summary.at("accounting").at("balanced").get<bool>(), true);
   // The snapshot series has one frame per snapshot interval: none twice, none missing.
   const auto infos = cs::io::snapshot_frame_infos(out / "snapshots.h5");
