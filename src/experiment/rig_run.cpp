@@ -217,7 +217,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
       out.status = ckpt.at("status").get<std::string>();
       if (!ckpt.at("settled_angles").is_null()) out.settled_angles = ckpt.at("settled_angles");
       state_file = ckpt.at("state_file").get<std::string>();
-      restarted_from = ckpt.at("restarted_from");
+      restarted_from = ckpt.value("restarted_from", nlohmann::json(nullptr));  // (absent in the first checkpoints)
       resumes = ckpt.at("resumes").get<int>() + 1;
       wall_before = ckpt.at("wall_seconds").get<double>();
       cpu_before = ckpt.at("cpu_seconds").get<double>();
