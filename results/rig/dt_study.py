@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Tabulate a time-step study (dt_study.sh output): per dt, the mean and replicate standard
 deviation of each outcome, and the shift of each dt's mean from the smallest dt's mean in
-units of the pooled replicate scatter sqrt((sd_ref^2 + sd_dt^2) / 2) (|shift| <= 1: the
-time step moves the outcome by less than one run's scatter). Usage: dt_study.py OUTDIR > table.md (also writes OUTDIR/dt_study.csv)."""
+units of the pooled replicate scatter sqrt((sd_ref^2 + sd_dt^2) / 2), or the one sd there is
+where a time step has a single run (|shift| <= 1: the time step moves the outcome by less than
+one run's scatter). Usage: dt_study.py OUTDIR > table.md (also writes OUTDIR/dt_study.csv)."""
 import glob, json, math, os, re, sys
 from collections import defaultdict
 
@@ -45,8 +46,11 @@ for dt in dts:
     cells = []
     for k in keys:
         m, sd = stats([r[k] for r in by[dt] if r.get(k) is not None])
-        pooled = math.sqrt((ref[k][1] ** 2 + sd ** 2) / 2) if not math.isnan(sd) else ref[k][1]
+        # The pooled replicate scatter of the two time steps; where one of them has a single run,
+        # the other's scatter alone.
+        sds = [x for x in (ref[k][1], sd) if not math.isnan(x)]
+        pooled = math.sqrt(sum(x * x for x in sds) / len(sds)) if sds else float("nan")
         shift = (m - ref[k][0]) / pooled if pooled > 0 else float("nan")
-        cells.append(f"{m:.3f} ± {sd:.3f} ({shift:+.2f})")
+        cells.append(f"{m:.3f} ± {sd:.3f} " + ("(reference)" if dt == dts[0] else f"({shift:+.2f})"))
     wall = sum(r["wall_s"] for r in by[dt]) / len(by[dt])
     print(f"| {dt:g} | {len(by[dt])} | " + " | ".join(cells) + f" | {wall:.1f} |")
