@@ -10,6 +10,7 @@
 #include "common/files.h"
 #include "common/version.h"
 #include "dem/simulation.h"
+#include "experiment/rig_run.h"
 
 namespace cs::test {
 
@@ -23,6 +24,15 @@ inline std::string replace_once(std::string s, const std::string& from, const st
   if (k == std::string::npos) throw std::logic_error("test edit: '" + from + "' not found");
   if (s.find(from, k + 1) != std::string::npos) throw std::logic_error("test edit: '" + from + "' not unique");
   return s.replace(k, from.size(), to);
+}
+
+/// The paper's best set (mu_s 0.7, mu_r 0.6) on one thread.
+inline cs::experiment::RigOverrides best_set() {
+  cs::experiment::RigOverrides o;
+  o.mu_s = 0.7;
+  o.mu_r = 0.6;
+  o.threads = 1;
+  return o;
 }
 
 template <class T>

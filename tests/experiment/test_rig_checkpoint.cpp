@@ -17,14 +17,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-RigOverrides overrides() {
-  RigOverrides o;
-  o.mu_s = 0.7;
-  o.mu_r = 0.6;
-  o.threads = 1;
-  return o;
-}
-
 const Experiment& rig_test() {
   static const Experiment e = read_experiment(cs::test::experiments_dir() / "rig-test.toml");
   return e;
@@ -35,7 +27,7 @@ const RigOutcome& continuous() {
     RunOptions opt;
     opt.quiet = true;
     opt.keep_states = true;
-    return run_rig(rig_test(), overrides(), opt);
+    return run_rig(rig_test(), cs::test::best_set(), opt);
   }();
   return r;
 }
@@ -61,7 +53,7 @@ void run_and_stop(const fs::path& out, int stop_after, bool snapshots) {
   opt.after_checkpoint = [&] {
     if (++n == stop_after) request_stop();
   };
-  EXPECT_THROW(run_rig(rig_test(), overrides(), opt), std::runtime_error);
+  EXPECT_THROW(run_rig(rig_test(), cs::test::best_set(), opt), std::runtime_error);
   clear_stop_request();
   EXPECT_EQ(n, stop_after);
 }
@@ -73,7 +65,7 @@ RigOutcome resume(const fs::path& out, bool snapshots) {
   opt.out_dir = out;
   opt.keep_states = true;
   opt.resume = true;
-  return run_rig(rig_test(), overrides(), opt);
+  return run_rig(rig_test(), cs::test::best_set(), opt);
 }
 
 void expect_same_end(const RigOutcome& c, const RigOutcome& r) {
@@ -159,7 +151,7 @@ TEST(RigCheckpoint, BadResumesAreErrorsNamingTheCause) {
   opt.snapshots = false;
   opt.out_dir = out;
   opt.resume = true;
-  RigOverrides o = overrides();
+  RigOverrides o = cs::test::best_set();
   o.mu_s = 0.5;
   try {
     run_rig(rig_test(), o, opt);
@@ -174,7 +166,7 @@ TEST(RigCheckpoint, BadResumesAreErrorsNamingTheCause) {
     const auto st = read_state_file(checkpoint_path(out));
     write_state_file(checkpoint_path(out), st, R"({"format": "cargoslip-rig-checkpoint"})");
     try {
-      run_rig(rig_test(), overrides(), opt);
+      run_rig(rig_test(), cs::test::best_set(), opt);
       FAIL() << "resume from a damaged checkpoint did not throw";
     } catch (const cs::InputError& e) {
       EXPECT_NE(std::string(e.what()).find("damaged"), std::string::npos) << e.what();
@@ -185,11 +177,11 @@ TEST(RigCheckpoint, BadResumesAreErrorsNamingTheCause) {
   neg.quiet = true;
   neg.out_dir = out;
   neg.checkpoint_every = -1;
-  EXPECT_THROW(run_rig(rig_test(), overrides(), neg), cs::InputError);
+  EXPECT_THROW(run_rig(rig_test(), cs::test::best_set(), neg), cs::InputError);
   RunOptions nofolder;
   nofolder.quiet = true;
   nofolder.checkpoint_every = 60;
-  EXPECT_THROW(run_rig(rig_test(), overrides(), nofolder), cs::InputError);
+  EXPECT_THROW(run_rig(rig_test(), cs::test::best_set(), nofolder), cs::InputError);
   fs::remove_all(out);
   fs::path p = out;
   p += ".partial";

@@ -18,21 +18,12 @@ struct Runs {
   RigOutcome continuous, restarted;
 };
 
-// The paper's best set on one thread.
-RigOverrides best_set() {
-  RigOverrides o;
-  o.mu_s = 0.7;
-  o.mu_r = 0.6;
-  o.threads = 1;
-  return o;
-}
-
 // One continuous run and one restart from its settled state, shared by the tests below.
 const Runs& runs() {
   static Runs* r = [] {
     auto* x = new Runs;
     x->e = read_experiment(cs::test::experiments_dir() / "rig-test.toml");
-    const RigOverrides o = best_set();
+    const RigOverrides o = cs::test::best_set();
     RunOptions opt;
     opt.quiet = true;
     opt.keep_states = true;
@@ -116,7 +107,7 @@ TEST(RigRun, RestartFromTheEndOfTheFillIsBitIdentical) {
   // The fill ends on the step its last batch goes in, when the engine's list is due for a build:
   // the state saved there must still carry the contact histories (it once did not).
   const auto& c = runs().continuous;
-  const RigOverrides o = best_set();
+  const RigOverrides o = cs::test::best_set();
   RunOptions opt;
   opt.quiet = true;
   opt.keep_states = true;
