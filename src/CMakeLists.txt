@@ -15,6 +15,10 @@ target_compile_definitions(cs_common PUBLIC
   CARGOSLIP_SCRIPTS_DIR="${CARGOSLIP_SCRIPTS_DIR}"
   CARGOSLIP_SOURCE_DIR="${CARGOSLIP_SOURCE_DIR}")
 cs_library(cs_dem dem cs_common Eigen3::Eigen OpenMP::OpenMP_CXX)
+# sqrt without errno and no floating-point traps assumed: lets the pair batch's loop
+# (dem/pair_batch.h) run as SIMD with both sides of its branches evaluated. Neither flag
+# changes a computed value.
+target_compile_options(cs_dem PRIVATE -fno-math-errno -fno-trapping-math)
 if(CARGOSLIP_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native CARGOSLIP_HAS_MARCH_NATIVE)

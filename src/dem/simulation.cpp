@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "common/error.h"
+#include "dem/pair_batch.h"
 
 namespace cs::dem {
 
@@ -662,6 +663,26 @@ void Simulation::compute_forces(AfterForces after) {
     std::fill(M + a_lo, M + a_hi, Vec3::Zero());
     const std::size_t k_lo = balanced ? pair_split_[t] : np * t / nth;
     const std::size_t k_hi = balanced ? pair_split_[t + 1] : np * (t + 1) / nth;
+    // Touching pairs go through the contact law a batch at a time (pair_batch.h); the batch's
+    // forces are added in pair order, as one pair at a time would add them.
+    PairBatch batch;
+    auto flush = [&] {
+      batch.evaluate(dt, no_attr);
+      for (int b = 0; b < batch.size; ++b) {
+        const std::uint32_t i = batch.i[b], j = batch.j[b];
+        const Vec3 f(batch.fx[b], batch.fy[b], batch.fz[b]);
+        const Vec3 nxF(batch.nfx[b], batch.nfy[b], batch.nfz[b]);
+        const Vec3 mr(batch.mx[b], batch.my[b], batch.mz[b]);
+        F[i] += f;
+        F[j] -= f;
+        M[i] += -batch.cri[b] * nxF + mr;
+        M[j] += -batch.crj[b] * nxF - mr;
+        ContactHistory& h = pair_h_[batch.k[b]];
+        h.shear = Vec3(batch.sx[b], batch.sy[b], batch.sz[b]);
+        h.roll = Vec3(batch.rx[b], batch.ry[b], batch.rz[b]);
+      }
+      batch.size = 0;
+    };
     for (std::size_t k = k_lo; k < k_hi; ++k) {
       const std::uint32_t i = pair_i_[k], j = pair_j_[k];
       Vec3 d = x[i] - x[j];
@@ -677,22 +698,11 @@ void Simulation::compute_forces(AfterForces after) {
         continue;
       }
       pair_live_[k] = 1;
-      const double r = std::sqrt(r2);
-      ContactKinematics kin;
-      kin.n = d / r;
-      kin.overlap = rs - r;
-      const double cri = rad[i] - 0.5 * kin.overlap, crj = rad[j] - 0.5 * kin.overlap;
-      kin.Reff = rad[i] * rad[j] / rs;
-      kin.meff = mass[i] * mass[j] / (mass[i] + mass[j]);
-      kin.v_rel = v[i] - v[j] + kin.n.cross(cri * w[i] + crj * w[j]);
-      kin.w_rel = w[i] - w[j];
-      const ContactResult res = ContactModel::evaluate(kin, *coef[mat[i] * nmat + mat[j]], dt, no_attr, pair_h_[k]);
-      const Vec3 nxF = kin.n.cross(res.tangential);
-      F[i] += res.force;
-      F[j] -= res.force;
-      M[i] += -cri * nxF + res.roll_torque;
-      M[j] += -crj * nxF - res.roll_torque;
+      batch.add(static_cast<std::uint32_t>(k), i, j, d, r2, rad[i], rad[j], mass[i], mass[j], v[i] - v[j], w[i], w[j],
+                pair_h_[k], *coef[mat[i] * nmat + mat[j]]);
+      if (batch.full()) flush();
     }
+    flush();
 #pragma omp barrier
     const std::size_t i_lo = balanced ? part_split_[t] : n * t / nth;
     const std::size_t i_hi = balanced ? part_split_[t + 1] : n * (t + 1) / nth;

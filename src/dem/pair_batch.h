@@ -1,0 +1,62 @@
+// cargoslip DEM: touching particle pairs evaluated a batch at a time. The force pass gathers up
+// to kLanes touching pairs into structure-of-arrays buffers (one array per scalar), applies the
+// contact law to every lane in one SIMD loop, and scatters the forces back in pair order (so the
+// sums are taken in the same order as one pair at a time). The contact law is ContactModel
+// itself, called from the loop body: swapping the model needs no change here.
+#pragma once
+#include <cmath>
+#include <cstdint>
+
+#include "dem/contact_model.h"
+
+namespace cs::dem {
+
+struct PairBatch {
+  static constexpr int kLanes = 64;
+  int size = 0;
+  std::uint32_t k[kLanes], i[kLanes], j[kLanes];
+  // In: d = x_i - x_j and |d|^2, radii, masses, v_i - v_j, omega_i, omega_j, the history, and
+  // the pair's coefficients.
+  alignas(64) double dx[kLanes], dy[kLanes], dz[kLanes], r2[kLanes];
+  alignas(64) double ri[kLanes], rj[kLanes], mi[kLanes], mj[kLanes];
+  alignas(64) double dvx[kLanes], dvy[kLanes], dvz[kLanes];
+  alignas(64) double wix[kLanes], wiy[kLanes], wiz[kLanes], wjx[kLanes], wjy[kLanes], wjz[kLanes];
+  alignas(64) double sx[kLanes], sy[kLanes], sz[kLanes], rx[kLanes], ry[kLanes], rz[kLanes];
+  alignas(64) double Ystar[kLanes], Gstar[kLanes], damping_n[kLanes], damping_t[kLanes], mu[kLanes],
+      mu_r[kLanes];
+  // Out: the force on i, n x Ft (the lever-arm torque is -c n x Ft), the rolling torque on i,
+  // the contact radii c_i = R_i - dn/2, c_j; the history (in sx..rz, updated in place).
+  alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes];
+  alignas(64) double nfx[kLanes], nfy[kLanes], nfz[kLanes];
+  alignas(64) double mx[kLanes], my[kLanes], mz[kLanes];
+  alignas(64) double cri[kLanes], crj[kLanes];
+
+  bool full() const { return size == kLanes; }
+
+  /// Stores pair k = (i, j), in contact, in the next lane.
+  [[gnu::always_inline]] inline void add(std::uint32_t pk, std::uint32_t pi, std::uint32_t pj, const Vec3& d,
+                                         double d2, double rad_i, double rad_j, double m_i, double m_j,
+                                         const Vec3& dv, const Vec3& w_i, const Vec3& w_j,
+                                         const ContactHistory& h, const PairCoefficients& c) {
+    const int b = size++;
+    k[b] = pk;
+    i[b] = pi;
+    j[b] = pj;
+    dx[b] = d.x(), dy[b] = d.y(), dz[b] = d.z(), r2[b] = d2;
+    ri[b] = rad_i, rj[b] = rad_j, mi[b] = m_i, mj[b] = m_j;
+    dvx[b] = dv.x(), dvy[b] = dv.y(), dvz[b] = dv.z();
+    wix[b] = w_i.x(), wiy[b] = w_i.y(), wiz[b] = w_i.z();
+    wjx[b] = w_j.x(), wjy[b] = w_j.y(), wjz[b] = w_j.z();
+    sx[b] = h.shear.x(), sy[b] = h.shear.y(), sz[b] = h.shear.z();
+    rx[b] = h.roll.x(), ry[b] = h.roll.y(), rz[b] = h.roll.z();
+    Ystar[b] = c.Ystar, Gstar[b] = c.Gstar, damping_n[b] = c.damping_n, damping_t[b] = c.damping_t;
+    mu[b] = c.mu, mu_r[b] = c.mu_r;
+  }
+
+  /// The contact law on every lane: the kinematics of the pair (Eqs. 18, 19 of the paper for R*
+  /// and m*), then ContactModel::evaluate. In pair_batch.cpp, compiled with the engine's flags,
+  /// where GCC vectorises the loop (8 lanes with AVX-512; check with -fopt-info-vec).
+  void evaluate(double dt, bool forbid_attraction);
+};
+
+}  // namespace cs::dem
