@@ -85,9 +85,7 @@ class RigEvaluator final : public Evaluator {
   static void remove_folder(const fs::path& f) {
     std::error_code ec;
     fs::remove_all(f, ec);
-    fs::path p = f;
-    p += ".partial";
-    fs::remove_all(p, ec);
+    fs::remove_all(RunFolder::partial_path(f), ec);
   }
 };
 

@@ -23,9 +23,14 @@ void write_file_atomic(const fs::path& path, const std::string& text) {
   fs::rename(tmp, path);
 }
 
+fs::path RunFolder::partial_path(const fs::path& final_path) {
+  fs::path p = final_path;
+  p += ".partial";
+  return p;
+}
+
 RunFolder::RunFolder(fs::path final_path, Start start) : final_(std::move(final_path)) {
-  work_ = final_;
-  work_ += ".partial";
+  work_ = partial_path(final_);
   if (start == Start::Continue) {
     if (!fs::is_directory(work_))
       throw InputError("run folder " + work_.string() + ": no partial run folder to continue");

@@ -29,6 +29,8 @@ class RunFolder {
   void commit();
   /// Keep the partial folder if the run does not commit.
   void keep_on_failure() { keep_ = true; }
+  /// Where the folder of `final_path` is built: "<final_path>.partial".
+  static std::filesystem::path partial_path(const std::filesystem::path& final_path);
 
  private:
   std::filesystem::path final_, work_;

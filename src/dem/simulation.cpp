@@ -527,6 +527,11 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
       }
     }
   }
+  // A particle with no wall candidates in this list has no wall contact while the list lasts:
+  // its slots are cleared now, once, so the force pass need not look at them (a strided read of
+  // every particle's slots, each step, was 7 % of a step on a 20,000-sphere bed).
+  for (std::size_t i = 0; i < n; ++i)
+    if (wrow_[i + 1] == wrow_[i] && wslots_[i][0].key >= 0) wslots_[i] = {};
   build_ids_ = p_.id;
   prev_index_.resize(n);
   for (std::size_t i = 0; i < n; ++i) prev_index_[i] = static_cast<std::uint32_t>(i);
@@ -718,8 +723,7 @@ void Simulation::compute_forces(AfterForces after) {
       }
       p_.f[i] = f;
       p_.torque[i] = tq;
-      if (wrow_[i + 1] > wrow_[i]) compute_wall_contacts(i);
-      else if (wslots_[i][0].key >= 0) wslots_[i] = {};
+      if (wrow_[i + 1] > wrow_[i]) compute_wall_contacts(i);  // (no candidates: slots cleared at the build)
     }
     // The forces of this thread's particles are complete and no other thread reads their state
     // from here on: integrate them in the same parallel region (their data still in cache).

@@ -118,11 +118,7 @@ void write_rig_summary_fields(nlohmann::json& j, const Experiment& e, const RigO
   j["settled_angles"] = out.settled_angles ? *out.settled_angles : nlohmann::json(nullptr);
 }
 
-fs::path checkpoint_path(const fs::path& out_dir) {
-  fs::path p = out_dir;
-  p += ".partial";
-  return p / "checkpoint.h5";
-}
+fs::path checkpoint_path(const fs::path& out_dir) { return RunFolder::partial_path(out_dir) / "checkpoint.h5"; }
 
 RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
