@@ -3,7 +3,15 @@
 deviation of each outcome, and the shift of each dt's mean from the smallest dt's mean in
 units of the pooled replicate scatter sqrt((sd_ref^2 + sd_dt^2) / 2), or the one sd there is
 where a time step has a single run (|shift| <= 1: the time step moves the outcome by less than
-one run's scatter). Usage: dt_study.py OUTDIR > table.md (also writes OUTDIR/dt_study.csv)."""
+one run's scatter).
+
+A second table uses the rig's mirror symmetry (geometry and feed are symmetric about x = 0, so
+alpha1 and alpha2 are two samples of one shear angle, beta1 and beta2 of one repose angle): per
+dt, the mean and sd of all 2n left and right values of each angle, the shift of the mean from the
+reference in units of that per-angle scatter (pooled over the two time steps), and the shift's t
+value against its standard error (from each run's left-right mean, so the two sides of one run
+are not counted as independent). Usage: dt_study.py OUTDIR > table.md (also writes
+OUTDIR/dt_study.csv)."""
 import glob, json, math, os, re, sys
 from collections import defaultdict
 
@@ -54,3 +62,43 @@ for dt in dts:
         cells.append(f"{m:.3f} ± {sd:.3f} " + ("(reference)" if dt == dts[0] else f"({shift:+.2f})"))
     wall = sum(r["wall_s"] for r in by[dt]) / len(by[dt])
     print(f"| {dt:g} | {len(by[dt])} | " + " | ".join(cells) + f" | {wall:.1f} |")
+
+# Mirror-symmetric pooling of left and right angles.
+def sym_rows(dt, a, b):
+    vals, means = [], []
+    for r in by[dt]:
+        if r.get(a) is None or r.get(b) is None:
+            continue
+        vals += [r[a], r[b]]
+        means.append((r[a] + r[b]) / 2)
+    return vals, means
+print()
+print("Left and right pooled (mirror symmetry): all 2n values of the angle; shift of the mean from the "
+      "reference in units of the per-angle scatter (pooled over the two time steps); t = shift / its standard "
+      "error from the runs' left-right means.")
+print()
+print("| dt [s] | runs | shear angle alpha1, alpha2: mean ± sd (shift / sd; t) | repose angle beta1, beta2: mean ± sd (shift / sd; t) |")
+print("|---|---|---|---|")
+for dt in dts:
+    cells = []
+    for a, b in (("alpha1", "alpha2"), ("beta1", "beta2")):
+        v, mr = sym_rows(dt, a, b)
+        v0, m0 = sym_rows(dts[0], a, b)
+        if len(v) < 2 or len(v0) < 2:
+            cells.append("-")
+            continue
+        m, sd = stats(v)
+        mref, sdref = stats(v0)
+        pooled = math.sqrt((sd * sd + sdref * sdref) / 2)
+        cell = f"{m:.2f} ± {sd:.2f} "
+        if dt == dts[0]:
+            cell += "(reference)"
+        else:
+            # Standard error of the difference of the two means of per-run left-right means.
+            sds = [x for x in (stats(mr)[1] if len(mr) > 1 else float("nan"),
+                               stats(m0)[1] if len(m0) > 1 else float("nan")) if not math.isnan(x)]
+            s_run = math.sqrt(sum(x * x for x in sds) / len(sds)) if sds else float("nan")
+            se = s_run * math.sqrt(1 / len(mr) + 1 / len(m0))
+            cell += f"({(m - mref) / pooled:+.2f}; t = {(m - mref) / se:+.1f})"
+        cells.append(cell)
+    print(f"| {dt:g} | {len(by[dt])} | " + " | ".join(cells) + " |")
