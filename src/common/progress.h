@@ -17,12 +17,17 @@ class Progress {
               double fraction, bool force = false);
   /// A line that always prints (phase start/end).
   void event(const std::string& text) const;
+  /// Seconds left at the rate of this process: `elapsed_s` since the phase began here, in
+  /// which the phase went from `fraction_at_start` (0 for a fresh phase, more for a phase
+  /// resumed from a checkpoint) to `fraction`. Negative when there is too little to go on.
+  static double time_left(double elapsed_s, double fraction_at_start, double fraction);
 
  private:
   bool enabled_;
   double interval_;
   std::chrono::steady_clock::time_point last_{}, phase_start_{};
   std::string phase_;
+  double fraction_start_ = 0;  // the phase's fraction when this process first saw it
 };
 
 }  // namespace cs
