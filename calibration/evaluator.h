@@ -31,7 +31,7 @@ class Evaluator {
  public:
   virtual ~Evaluator() = default;
   virtual EvalResult evaluate(const EvalRequest&) = 0;   // must be thread-safe for distinct requests
-  virtual std::string experiment_hash() const = 0;       // identifies the experiment file content
+  virtual std::string experiment_hash() const = 0;       // identifies the experiment (its content without comments and layout)
   virtual std::vector<std::string> parameter_names() const = 0;  // which may be set: mu_s, mu_r, ...
   /// Where an evaluator whose runs can be checkpointed keeps the checkpoints of unfinished runs
   /// (one folder per request under `dir`), written every `every_s` seconds of wall clock: a

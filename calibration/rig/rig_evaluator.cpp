@@ -3,6 +3,7 @@
 #include "common/error.h"
 #include "common/files.h"
 #include "experiment/rig_run.h"
+#include "experiment/toml_reader.h"
 #include "calibration/run_database.h"
 
 #include <cmath>
@@ -20,7 +21,9 @@ class RigEvaluator final : public Evaluator {
     experiment_ = experiment::parse_experiment(text, path);
     require(experiment_.kind == "rig", "experiment " + path + " kind", experiment_.kind,
             "the calibration needs a rig experiment");
-    hash_ = content_hash(text);
+    // The hash names the experiment's content, not its file: a comment or layout edit keeps it
+    // (and the database's runs of it), a changed value makes a new one.
+    hash_ = content_hash(experiment::canonical_toml(text, path));
   }
 
   EvalResult evaluate(const EvalRequest& req) override {

@@ -19,6 +19,13 @@ toml::table parse_toml(const std::string& text, const std::string& source_name) 
   }
 }
 
+std::string canonical_toml(const std::string& text, const std::string& source_name) {
+  const toml::table t = parse_toml(text, source_name);
+  std::ostringstream os;
+  os << toml::toml_formatter{t, toml::format_flags::none};
+  return os.str();
+}
+
 std::string describe(const toml::node& n) {
   std::ostringstream os;
   if (n.is_string()) {

@@ -18,6 +18,11 @@ namespace cs::experiment {
 /// Parse TOML text; a syntax error becomes InputError("<what> = <path>: line L, column C: ...").
 toml::table parse_toml(const std::string& text, const std::string& source_name);
 
+/// The TOML text's content with comments, blank lines, spacing and key order taken out: the
+/// parsed table written back by toml++ (tables are ordered by key). Two files that differ only in
+/// their comments or layout give the same text; a changed value or key gives a different one.
+std::string canonical_toml(const std::string& text, const std::string& source_name);
+
 class TableReader {
  public:
   /// `prefix` is the key path of this table ("" for the root).

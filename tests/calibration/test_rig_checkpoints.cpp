@@ -6,6 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -64,4 +66,36 @@ TEST(RigEvaluatorCheckpoints, AStoppedEvaluationResumesToTheUninterruptedResult)
 TEST(RigEvaluatorCheckpoints, ANegativeIntervalIsAnError) {
   auto ev = make_rig_evaluator(kRig, 1);
   EXPECT_THROW(ev->set_checkpoints("/tmp/x", -5), cs::InputError);
+}
+
+// The run database keys runs by the experiment hash: editing a comment in the experiment file,
+// or its layout, must keep the runs already made; changing a value must not.
+TEST(RigEvaluatorHash, CommentsAndLayoutKeepTheHashAValueChangesIt) {
+  std::ifstream in(kRig);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  const fs::path dir = fs::temp_directory_path() / ("cs_eval_hash_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& body) {
+    std::ofstream(dir / name) << body;
+    return (dir / name).string();
+  };
+  // Comments added and changed, blank lines and spacing changed.
+  std::string edited = "# a new first line\n\n" + text;
+  const auto pos = edited.find("\ndt =");
+  ASSERT_NE(pos, std::string::npos);
+  edited.insert(pos, "\n# the time step, commented again\n");
+  edited.replace(edited.find("dt =", pos), 4, "dt   =");
+  // The same file with the time step changed.
+  std::string other = text;
+  const auto p2 = other.find("\ndt =");
+  const auto eol = other.find('\n', p2 + 1);
+  other.replace(p2, eol - p2, "\ndt = 2e-5");
+
+  const std::string h0 = make_rig_evaluator(kRig, 1)->experiment_hash();
+  EXPECT_EQ(make_rig_evaluator(write("edited.toml", edited), 1)->experiment_hash(), h0);
+  EXPECT_NE(make_rig_evaluator(write("other.toml", other), 1)->experiment_hash(), h0);
+  fs::remove_all(dir);
 }
