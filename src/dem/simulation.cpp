@@ -380,9 +380,15 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
       }
       for (int m = 0; m < ncells; ++m) {
         const int c = cells[m];
-        for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
+        // A cell's particles are listed in increasing index (the counting sort above), and the
+        // half list keeps j > i only: skip a cell whose last particle is <= i, and go straight
+        // to the first j > i in the others.
+        const std::uint32_t e = cell_start_[c + 1];
+        std::uint32_t s = cell_start_[c];
+        if (s == e || order_[e - 1] <= i) continue;
+        while (order_[s] <= i) ++s;
+        for (; s < e; ++s) {
           const std::uint32_t j = order_[s];
-          if (j <= i) continue;
           const double cut = ri + p_.radius[j] + skin;
           const Vec3 dij = any_periodic ? minimum_image(xs[i] - xs[j]) : Vec3(xs[i] - xs[j]);
           if (dij.squaredNorm() < cut * cut) {
