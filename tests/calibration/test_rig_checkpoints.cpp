@@ -6,14 +6,13 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <unistd.h>
 
 #include "calibration/rig/rig_evaluator.h"
 #include "common/error.h"
+#include "common/files.h"
 
 using namespace cs::calib;
 namespace fs = std::filesystem;
@@ -71,15 +70,12 @@ TEST(RigEvaluatorCheckpoints, ANegativeIntervalIsAnError) {
 // The run database keys runs by the experiment hash: editing a comment in the experiment file,
 // or its layout, must keep the runs already made; changing a value must not.
 TEST(RigEvaluatorHash, CommentsAndLayoutKeepTheHashAValueChangesIt) {
-  std::ifstream in(kRig);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
+  const std::string text = cs::read_file(kRig);
   const fs::path dir = fs::temp_directory_path() / ("cs_eval_hash_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   auto write = [&](const std::string& name, const std::string& body) {
-    std::ofstream(dir / name) << body;
+    cs::write_file_atomic(dir / name, body);
     return (dir / name).string();
   };
   // Comments added and changed, blank lines and spacing changed.
