@@ -1,0 +1,83 @@
+// cargoslip engine tests: the Verlet neighbour list misses no contact. A polydisperse cloud falls
+// onto a floor and piles up, with random velocities large enough that the list is rebuilt (and the
+// particles re-sorted by cell) many times; at every step the touching pairs the engine sees through
+// its list are counted and compared with a brute-force count over all pairs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "helpers.h"
+
+using namespace cs::dem;
+
+namespace {
+
+struct Count {
+  std::size_t contacts = 0;  // touching pairs
+  std::size_t seam = 0;      // of which touching only through a periodic side
+};
+
+// Touching pairs by brute force over all i < j (minimum image on the periodic axes).
+Count brute_force_contacts(const Particles& p, const Settings& s) {
+  Count c;
+  const Vec3 len = s.domain_hi - s.domain_lo;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const Vec3 direct = p.x[i] - p.x[j];
+      Vec3 d = direct;
+      for (int a = 0; a < 3; ++a)
+        if (s.periodic[a]) d[a] -= len[a] * std::round(d[a] / len[a]);
+      const double rs2 = (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]);
+      const bool touch = d.squaredNorm() < rs2;
+      c.contacts += touch;
+      c.seam += touch && direct.squaredNorm() >= rs2;
+    }
+  return c;
+}
+
+void check_list_complete(bool periodic_x, int threads) {
+  Settings s = test::box_settings(5e-5);
+  s.domain_lo = Vec3(-0.3, -0.3, -0.05);
+  s.domain_hi = Vec3(0.3, 0.3, 1.0);
+  s.periodic[0] = periodic_x;
+  s.threads = threads;
+  s.sort_every = 3;  // re-sort often: the list build must not rely on a recent sort
+  Simulation sim(s, test::table(0.3, 0.5, 0.1));
+  sim.add_wall_group(test::floor_plane(0.0));
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  // A jittered lattice 50 mm apart, 10 layers, radii 16-24 mm, speeds up to ~2 m/s; with the
+  // periodic side it spans the whole width, so pairs touch across the seam from the start.
+  const int nx = periodic_x ? 12 : 8;
+  const double x0 = periodic_x ? -0.275 : -0.2;
+  for (int ix = 0; ix < nx; ++ix)
+    for (int iy = 0; iy < 8; ++iy)
+      for (int iz = 0; iz < 10; ++iz) {
+        const Vec3 x(x0 + 0.05 * ix + 0.001 * u(rng), -0.2 + 0.05 * iy + 0.001 * u(rng),
+                     0.03 + 0.05 * iz + 0.001 * u(rng));
+        const double r = 0.02 + 0.004 * u(rng);
+        sim.add_particle(x, Vec3(1.5 * u(rng), 1.5 * u(rng), 2.0 * u(rng)), Vec3::Zero(), r, 0);
+      }
+  std::size_t max_contacts = 0, seam = 0;
+  for (int step = 0; step < 4000; ++step) {
+    sim.step();
+    const std::size_t listed = sim.contact_count();
+    const Count all = brute_force_contacts(sim.particles(), s);
+    ASSERT_EQ(listed, all.contacts) << "step " << step << ": the list misses " << all.contacts - listed
+                                    << " touching pairs";
+    max_contacts = std::max(max_contacts, all.contacts);
+    seam += all.seam;
+  }
+  // The test means something only if the list was rebuilt and re-sorted many times with many
+  // contacts.
+  EXPECT_GT(sim.neighbour_builds(), 30);
+  EXPECT_GT(max_contacts, 200u);
+  if (periodic_x) EXPECT_GT(seam, 1000u);
+}
+
+}  // namespace
+
+TEST(NeighbourList, MissesNoContactInAFallingPile) { check_list_complete(false, 1); }
+
+TEST(NeighbourList, MissesNoContactAcrossAPeriodicSideOnTwoThreads) { check_list_complete(true, 2); }
