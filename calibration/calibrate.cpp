@@ -401,7 +401,7 @@ struct Calibrator {
       return std::isfinite(c) ? c : 1e6;  // a failed point: a large value (reported in the runs)
     };
     long total = o.budget < 0 ? 200 : o.budget;
-    long before = runner.new_evaluations();
+    long before = runner.spent();
     std::vector<double> x = x0;
     std::vector<double> lo = box.lo, hi = box.hi;
     if (o.global != "none") {

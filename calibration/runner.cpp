@@ -1,6 +1,7 @@
 // cargoslip calibration: the cached, concurrent evaluation runner (see runner.h).
 #include "calibration/runner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -10,6 +11,38 @@
 #include "common/version.h"
 
 namespace cs::calib {
+
+void Runner::print_progress(const EvalRecord& rec) {
+  // One line per finished run: which, how it went, and how long the rest of the budget would take
+  // at the mean wall time of this process's runs so far, K at a time (an upper bound: a search
+  // may end before its budget).
+  ++done_;
+  wall_sum_ += rec.result.wall_seconds;
+  const long k = earlier_ + done_;  // this calibration's runs so far, earlier processes' included
+  std::string p;
+  char buf[96];
+  for (auto& [k, v] : rec.params) {
+    std::snprintf(buf, sizeof buf, "%s=%.4g ", k.c_str(), v);
+    p += buf;
+  }
+  std::string of;
+  std::string left;
+  if (opt_.budget >= 0) {
+    std::snprintf(buf, sizeof buf, " of %ld", opt_.budget);
+    of = buf;
+    const long remaining = opt_.budget - k;
+    if (remaining > 0) {
+      const double s = wall_sum_ / done_ * remaining / std::max(1, opt_.jobs);
+      std::snprintf(buf, sizeof buf, "; budget left %ld runs, at most %.1f h at %d at once", remaining, s / 3600,
+                    std::max(1, opt_.jobs));
+      left = buf;
+    }
+  }
+  std::fprintf(stderr, "calibration: run %ld%s: %sseed=%llu %s (%.1f s%s%s)%s\n", k, of.c_str(), p.c_str(),
+               static_cast<unsigned long long>(rec.seed),
+               rec.result.status == EvalResult::Status::ok ? "ok" : "FAILED", rec.result.wall_seconds,
+               rec.result.message.empty() ? "" : "; ", rec.result.message.c_str(), left.c_str());
+}
 
 std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest>& reqs, int iteration) {
   std::vector<std::optional<RunOutcome>> out(reqs.size());
@@ -23,6 +56,14 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
     if (auto r = db_.find(hash, reqs[i].params, reqs[i].seed)) {
       out[i] = RunOutcome{*r, true};
       hits_++;
+      // A run this calibration made before it was stopped spent budget then: it counts now too.
+      if (!opt_.origin.empty() && r->origin == opt_.origin) {
+        std::lock_guard<std::mutex> g(counted_mu_);
+        if (counted_.insert(record_key(hash, r->params, r->seed)).second) {
+          ++spent_;
+          ++earlier_;
+        }
+      }
     } else {
       todo.push_back(i);
     }
@@ -36,16 +77,21 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
       std::size_t t = next.fetch_add(1);
       if (t >= todo.size()) return;
       // claim one unit of budget
-      long cur = new_.load();
+      long cur = spent_.load();
       bool ok = false;
       while (opt_.budget < 0 || cur < opt_.budget) {
-        if (new_.compare_exchange_weak(cur, cur + 1)) {
+        if (spent_.compare_exchange_weak(cur, cur + 1)) {
           ok = true;
           break;
         }
       }
       if (!ok) return;
+      ++new_;
       std::size_t i = todo[t];
+      {
+        std::lock_guard<std::mutex> g(counted_mu_);
+        counted_.insert(record_key(hash, reqs[i].params, reqs[i].seed));
+      }
       try {
         auto t0 = std::chrono::steady_clock::now();
         EvalResult res = ev_.evaluate(reqs[i]);
@@ -63,16 +109,8 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
         auto stored = db_.find(hash, rec.params, rec.seed);
         out[i] = RunOutcome{stored ? *stored : rec, false};
         if (opt_.verbose) {
-          std::string p;
-          char buf[64];
-          for (auto& [k, v] : rec.params) {
-            std::snprintf(buf, sizeof buf, "%s=%.4g ", k.c_str(), v);
-            p += buf;
-          }
-          std::fprintf(stderr, "calibration: run %ld: %sseed=%llu %s (%.1f s%s%s)\n", new_.load(), p.c_str(),
-                       static_cast<unsigned long long>(rec.seed),
-                       rec.result.status == EvalResult::Status::ok ? "ok" : "FAILED", rec.result.wall_seconds,
-                       rec.result.message.empty() ? "" : "; ", rec.result.message.c_str());
+          std::lock_guard<std::mutex> g(print_mu_);
+          print_progress(rec);
         }
       } catch (...) {
         std::lock_guard<std::mutex> g(err_mu);

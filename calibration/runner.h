@@ -4,6 +4,9 @@
 // The budget counts new DEM evaluations only.
 #pragma once
 #include <atomic>
+#include <mutex>
+#include <set>
+#include <string>
 #include <optional>
 
 #include "calibration/evaluator.h"
@@ -31,10 +34,15 @@ class Runner {
   /// out before it could start. An exception from the evaluator propagates (after the other
   /// running evaluations have finished and been recorded).
   std::vector<std::optional<RunOutcome>> run(const std::vector<EvalRequest>& reqs, int iteration = 0);
-  long new_evaluations() const { return new_.load(); }
+  long new_evaluations() const { return new_.load(); }  // runs made by this process
   long cache_hits() const { return hits_.load(); }
-  bool budget_left() const { return opt_.budget < 0 || new_.load() < opt_.budget; }
-  long budget_remaining() const { return opt_.budget < 0 ? 1L << 40 : opt_.budget - new_.load(); }
+  /// Budget spent: the runs made here, plus the runs of the same calibration (same origin) that an
+  /// earlier, stopped process made and this one met again as database hits, each counted once.
+  /// So a resumed calibration spends its budget as the uninterrupted one would have, and ends
+  /// where it would have ended.
+  long spent() const { return spent_.load(); }
+  bool budget_left() const { return opt_.budget < 0 || spent_.load() < opt_.budget; }
+  long budget_remaining() const { return opt_.budget < 0 ? 1L << 40 : opt_.budget - spent_.load(); }
   void set_budget(long b) { opt_.budget = b; }
   Evaluator& evaluator() { return ev_; }
   RunDatabase& database() { return db_; }
@@ -44,7 +52,16 @@ class Runner {
   Evaluator& ev_;
   RunDatabase& db_;
   RunnerOptions opt_;
-  std::atomic<long> new_{0}, hits_{0};
+  std::atomic<long> new_{0}, hits_{0}, spent_{0};
+  // Keys already counted in spent_ (so a run met again later is not counted twice).
+  std::set<std::string> counted_;
+  std::mutex counted_mu_;
+  long earlier_ = 0;  // runs of an earlier process of this calibration, met as hits
+  // Progress lines (verbose): finished runs and their wall time, under print_mu_.
+  void print_progress(const EvalRecord& rec);
+  std::mutex print_mu_;
+  long done_ = 0;
+  double wall_sum_ = 0;
 };
 
 }  // namespace cs::calib

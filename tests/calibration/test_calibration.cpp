@@ -262,9 +262,39 @@ TEST(Runner, ConcurrentJobsAndCacheHitsAreFree) {
   fs::remove_all(d);
 }
 
+// A long calibration says after each run how far it is and how long the rest of its budget
+// would take at most.
+TEST(Runner, ProgressLinesCountRunsAgainstTheBudget) {
+  FunctionEvaluator ev({"mu_s", "mu_r"}, "progress", [](const EvalRequest&) {
+    EvalResult r;
+    r.status = EvalResult::Status::ok;
+    r.values = {{"alpha1", 40.0}};
+    r.wall_seconds = 3600;  // an hour each
+    return r;
+  });
+  RunDatabase db;
+  RunnerOptions o;
+  o.budget = 4;
+  o.jobs = 2;
+  o.verbose = true;
+  Runner runner(ev, db, o);
+  std::vector<EvalRequest> reqs;
+  for (int s = 1; s <= 3; ++s) reqs.push_back({{{"mu_s", 0.5}, {"mu_r", 0.5}}, static_cast<std::uint64_t>(s)});
+  testing::internal::CaptureStderr();
+  runner.run(reqs);
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("calibration: run 1 of 4: "), std::string::npos) << err;
+  EXPECT_NE(err.find("calibration: run 3 of 4: "), std::string::npos) << err;
+  // After the third run: one run of an hour left, two at a time -> at most 0.5 h.
+  EXPECT_NE(err.find("budget left 1 runs, at most 0.5 h at 2 at once"), std::string::npos) << err;
+  EXPECT_EQ(err.find("run 4 of 4"), std::string::npos) << err;
+}
+
 // A calibration that dies after k evaluations and is restarted repeats no completed evaluation
 // and ends where an uninterrupted one ends.
-TEST(Resume, KilledCalibrationRepeatsNoEvaluation) {
+// Returns the runs the uninterrupted calibration made.
+static long killed_and_resumed(long budget, int crash_after) {
+  SCOPED_TRACE("budget " + std::to_string(budget) + ", killed after " + std::to_string(crash_after));
   fs::path d = temp_dir("resume");
   SyntheticRigEvaluator base;
   MeasuredAngles m;
@@ -272,14 +302,14 @@ TEST(Resume, KilledCalibrationRepeatsNoEvaluation) {
   auto v = base.evaluate({{{"mu_s", 0.7}, {"mu_r", 0.6}}, 777}).values;
   for (const char* k : {"alpha1", "alpha2", "beta1", "beta2"}) m.targets[k] = {v.at(k), 0.3};
   CalibrationOptions o;
-  o.budget = 30;
+  o.budget = budget;
   o.jobs = 2;
 
   std::mutex mu;
   std::vector<std::string> first, second;
   std::atomic<int> n{0};
   FunctionEvaluator dying({"mu_s", "mu_r"}, base.experiment_hash(), [&](const EvalRequest& r) {
-    if (n++ >= 13) throw std::runtime_error("simulated crash");
+    if (n++ >= crash_after) throw std::runtime_error("simulated crash");
     std::lock_guard<std::mutex> g(mu);
     first.push_back(record_key("", r.params, r.seed));
     return base.evaluate(r);
@@ -306,8 +336,19 @@ TEST(Resume, KilledCalibrationRepeatsNoEvaluation) {
   EXPECT_NEAR(resumed.recovered[0], ref.recovered[0], 1e-6);  // summation order differs
   EXPECT_NEAR(resumed.recovered[1], ref.recovered[1], 1e-6);  // summation order differs
   EXPECT_EQ(static_cast<long>(first.size() + second.size()), ref.new_evaluations);
+  // The killed process's runs count against the budget of the resumed one: together they spend
+  // no more than the budget, as the uninterrupted calibration does.
+  EXPECT_LE(ref.new_evaluations, budget);
+  EXPECT_EQ(resumed.new_evaluations, static_cast<long>(second.size()));
   fs::remove_all(d);
+  return ref.new_evaluations;
 }
+
+TEST(Resume, KilledCalibrationRepeatsNoEvaluation) { EXPECT_LT(killed_and_resumed(30, 13), 30); }
+
+// With a budget that binds, the resumed calibration must not get a fresh budget: it stops where the
+// uninterrupted one stops.
+TEST(Resume, AResumedCalibrationSpendsTheBudgetOnce) { EXPECT_EQ(killed_and_resumed(16, 9), 16); }
 
 // A process killed by SIGKILL in the middle of a calibration leaves a readable database.
 TEST(Resume, SigkilledProcessLeavesReadableDatabase) {
