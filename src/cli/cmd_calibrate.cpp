@@ -25,7 +25,9 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
   auto o = std::make_shared<Opts>();
   sub->add_option("MEASURED", o->measured, "measured-angles TOML file")->required();
   sub->add_option("--experiment", o->experiment, "experiment file (default: the measured file's), or 'synthetic'");
-  sub->add_option("--budget", o->budget, "new DEM evaluations allowed (database hits are free)");
+  sub->add_option("--budget", o->budget,
+                  "DEM evaluations this calibration may make, those of a stopped earlier attempt at it included "
+                  "(runs of other calibrations or the grid found in the database are free)");
   sub->add_option("--method", o->method, "surrogate (default) or nlopt");
   sub->add_option("--global", o->global, "NLopt global stage: directl (default), crs2, isres, none");
   sub->add_option("--local", o->local, "NLopt local stage: bobyqa (default), cobyla, neldermead, none");
