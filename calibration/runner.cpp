@@ -12,13 +12,13 @@
 
 namespace cs::calib {
 
-void Runner::print_progress(const EvalRecord& rec) {
+void Runner::print_progress(const EvalRecord& rec, long earlier) {
   // One line per finished run: which, how it went, and how long the rest of the budget would take
   // at the mean wall time of this process's runs so far, K at a time (an upper bound: a search
   // may end before its budget).
   ++done_;
   wall_sum_ += rec.result.wall_seconds;
-  const long k = earlier_ + done_;  // this calibration's runs so far, earlier processes' included
+  const long run_no = earlier + done_;  // this calibration's runs so far, an earlier process's included
   std::string p;
   char buf[96];
   for (auto& [k, v] : rec.params) {
@@ -30,7 +30,7 @@ void Runner::print_progress(const EvalRecord& rec) {
   if (opt_.budget >= 0) {
     std::snprintf(buf, sizeof buf, " of %ld", opt_.budget);
     of = buf;
-    const long remaining = opt_.budget - k;
+    const long remaining = opt_.budget - run_no;
     if (remaining > 0) {
       const double s = wall_sum_ / done_ * remaining / std::max(1, opt_.jobs);
       std::snprintf(buf, sizeof buf, "; budget left %ld runs, at most %.1f h at %d at once", remaining, s / 3600,
@@ -38,7 +38,7 @@ void Runner::print_progress(const EvalRecord& rec) {
       left = buf;
     }
   }
-  std::fprintf(stderr, "calibration: run %ld%s: %sseed=%llu %s (%.1f s%s%s)%s\n", k, of.c_str(), p.c_str(),
+  std::fprintf(stderr, "calibration: run %ld%s: %sseed=%llu %s (%.1f s%s%s)%s\n", run_no, of.c_str(), p.c_str(),
                static_cast<unsigned long long>(rec.seed),
                rec.result.status == EvalResult::Status::ok ? "ok" : "FAILED", rec.result.wall_seconds,
                rec.result.message.empty() ? "" : "; ", rec.result.message.c_str(), left.c_str());
@@ -59,15 +59,14 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
       // A run this calibration made before it was stopped spent budget then: it counts now too.
       if (!opt_.origin.empty() && r->origin == opt_.origin) {
         std::lock_guard<std::mutex> g(counted_mu_);
-        if (counted_.insert(record_key(hash, r->params, r->seed)).second) {
-          ++spent_;
-          ++earlier_;
-        }
+        if (counted_.insert(record_key(hash, r->params, r->seed)).second) ++spent_;
       }
     } else {
       todo.push_back(i);
     }
   }
+  // Runs of an earlier process of this calibration met so far (read here, before any worker runs).
+  const long earlier = spent_.load() - new_.load();
   std::atomic<std::size_t> next{0};
   std::mutex err_mu;
   std::exception_ptr err;
@@ -110,7 +109,7 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
         out[i] = RunOutcome{stored ? *stored : rec, false};
         if (opt_.verbose) {
           std::lock_guard<std::mutex> g(print_mu_);
-          print_progress(rec);
+          print_progress(rec, earlier);
         }
       } catch (...) {
         std::lock_guard<std::mutex> g(err_mu);

@@ -1,7 +1,8 @@
 // cargoslip calibration: runs batches of evaluations through the run database: a point
 // already in the database (same experiment hash, parameters, seed) is reused for free; new
 // ones run K at a time on a std::thread pool, each recorded (durably) as soon as it finishes.
-// The budget counts new DEM evaluations only.
+// The budget counts DEM evaluations of this calibration: the new ones, and those an earlier,
+// stopped process of it made (met again in the database); other database hits are free.
 #pragma once
 #include <atomic>
 #include <mutex>
@@ -56,9 +57,8 @@ class Runner {
   // Keys already counted in spent_ (so a run met again later is not counted twice).
   std::set<std::string> counted_;
   std::mutex counted_mu_;
-  long earlier_ = 0;  // runs of an earlier process of this calibration, met as hits
   // Progress lines (verbose): finished runs and their wall time, under print_mu_.
-  void print_progress(const EvalRecord& rec);
+  void print_progress(const EvalRecord& rec, long earlier);
   std::mutex print_mu_;
   long done_ = 0;
   double wall_sum_ = 0;
