@@ -1,0 +1,98 @@
+// cargoslip calibration tests: `cargoslip runs DB` lists what a run database holds (as JSON with
+// --json), filters by origin, and refuses a missing file with a clear error and exit status 2.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "calibration/run_database.h"
+
+using namespace cs::calib;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Output {
+  int status = -1;
+  std::string out;
+};
+
+Output run_cli(const std::string& args) {
+  Output o;
+  FILE* p = ::popen((std::string(CARGOSLIP_BINARY) + " " + args + " 2>&1").c_str(), "r");
+  if (!p) return o;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
+  const int st = ::pclose(p);
+  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return o;
+}
+
+EvalRecord record(const std::string& origin, double mu_s, std::uint64_t seed, bool ok) {
+  EvalRecord r;
+  r.experiment_hash = "5ac1057828ee8f7a";
+  r.code_version = "test";
+  r.origin = origin;
+  r.params = {{"mu_s", mu_s}, {"mu_r", 0.6}};
+  r.seed = seed;
+  r.result.status = ok ? EvalResult::Status::ok : EvalResult::Status::failed;
+  r.result.values = {{"alpha1", 41.5}, {"beta1", 38.25}};
+  if (!ok) {
+    r.result.values.erase("alpha1");
+    r.result.not_measurable["alpha1"] = "middle chamber: no shear surface";
+    r.result.message = "not measurable: alpha1";
+  }
+  r.result.wall_seconds = 1700;
+  return r;
+}
+
+}  // namespace
+
+TEST(RunsCli, ListsTheDatabaseAsJsonAndFiltersByOrigin) {
+  const fs::path dir = fs::temp_directory_path() / ("cs_runs_cli_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path db = dir / "runs.h5";
+  {
+    RunDatabase d(db);
+    d.append(record("calibrate:abc", 0.7, 101, true));
+    d.append(record("grid", 0.1, 1, false));
+    d.append(record("calibrate:abc", 0.5, 102, true));
+  }
+  const Output all = run_cli("runs " + db.string() + " --json");
+  ASSERT_EQ(all.status, 0) << all.out;
+  const auto j = nlohmann::json::parse(all.out);
+  ASSERT_EQ(j.at("count"), 3);
+  const auto& r1 = j.at("runs").at(1);
+  EXPECT_EQ(r1.at("origin"), "grid");
+  EXPECT_EQ(r1.at("status"), "failed");
+  EXPECT_EQ(r1.at("not_measurable").at("alpha1"), "middle chamber: no shear surface");
+  EXPECT_FALSE(r1.at("values").contains("alpha1"));
+  EXPECT_DOUBLE_EQ(j.at("runs").at(0).at("values").at("alpha1").get<double>(), 41.5);
+  EXPECT_DOUBLE_EQ(j.at("runs").at(2).at("params").at("mu_s").get<double>(), 0.5);
+  EXPECT_EQ(j.at("runs").at(2).at("seed"), 102);
+
+  const Output cal = run_cli("runs " + db.string() + " --origin calibrate: --json");
+  ASSERT_EQ(cal.status, 0) << cal.out;
+  EXPECT_EQ(nlohmann::json::parse(cal.out).at("count"), 2);
+
+  const Output table = run_cli("runs " + db.string());
+  ASSERT_EQ(table.status, 0) << table.out;
+  EXPECT_NE(table.out.find("n/m"), std::string::npos) << table.out;  // the grid run's alpha1
+  EXPECT_NE(table.out.find("3 runs in"), std::string::npos) << table.out;
+  fs::remove_all(dir);
+}
+
+TEST(RunsCli, AMissingDatabaseIsAnErrorNamingIt) {
+  const Output o = run_cli("runs /nonexistent/runs.h5");
+  EXPECT_EQ(o.status, 2);
+  EXPECT_NE(o.out.find("DB = /nonexistent/runs.h5"), std::string::npos) << o.out;
+  EXPECT_FALSE(fs::exists("/nonexistent/runs.h5"));
+}
