@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/cli_run.h"
 #include "analysis/angles.h"
 #include "analysis_test_util.h"
 #include "common/files.h"
@@ -22,23 +23,8 @@ namespace fs = std::filesystem;
 using namespace cs::analysis;
 
 namespace {
-struct CmdRun {
-  int status = -1;
-  std::string out;  // stdout + stderr when merged
-};
-
-CmdRun run(const std::string& args, bool merge_stderr = false) {
-  CmdRun r;
-  const std::string cmd = std::string(CARGOSLIP_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int st = ::pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+using CmdRun = cs::test::CliResult;  // out: stdout, with stderr when merged
+CmdRun run(const std::string& args, bool merge_stderr = false) { return cs::test::run_cargoslip(args, merge_stderr); }
 
 class CliAngles : public ::testing::Test {
  protected:

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/cli_run.h"
 #include "calibration/run_database.h"
 
 using namespace cs::calib;
@@ -18,22 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Output {
-  int status = -1;
-  std::string out;
-};
-
-Output run_cli(const std::string& args) {
-  Output o;
-  FILE* p = ::popen((std::string(CARGOSLIP_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) o.out.append(buf.data(), n);
-  const int st = ::pclose(p);
-  o.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return o;
-}
+using Output = cs::test::CliResult;
+Output run_cli(const std::string& args) { return cs::test::run_cargoslip(args, true); }
 
 EvalRecord record(const std::string& origin, double mu_s, std::uint64_t seed, bool ok) {
   EvalRecord r;

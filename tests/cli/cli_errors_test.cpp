@@ -8,20 +8,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/cli_run.h"
+
 namespace {
-struct CmdResult {
-  int status;
-  std::string out;
-};
-CmdResult run(const std::string& args) {
-  const std::string cmd = std::string(CARGOSLIP_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 512> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int st = pclose(p);
-  return {WEXITSTATUS(st), out};
-}
+using CmdResult = cs::test::CliResult;
+CmdResult run(const std::string& args) { return cs::test::run_cargoslip(args, true); }
 }  // namespace
 
 TEST(CliErrors, BadMaterialValuesAndTimeStep) {

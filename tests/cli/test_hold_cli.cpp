@@ -13,24 +13,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/cli_run.h"
 #include "common/version.h"
 
 namespace {
 namespace fs = std::filesystem;
 
-struct CmdResult {
-  int status;
-  std::string out;
-};
-CmdResult run(const std::string& args, bool merge_stderr = true) {
-  const std::string cmd = std::string(CARGOSLIP_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 512> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int st = pclose(p);
-  return {WEXITSTATUS(st), out};
-}
+using CmdResult = cs::test::CliResult;
+CmdResult run(const std::string& args, bool merge_stderr = true) { return cs::test::run_cargoslip(args, merge_stderr); }
 
 std::string read(const fs::path& p) {
   std::ifstream f(p);

@@ -9,26 +9,14 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "tests/cli_run.h"
+
 namespace {
 
-struct Result {
-  int rc = -1;
-  std::string out;
-};
+using Result = cs::test::CliResult;
 
 // Run the binary with `args`; stdout captured, stderr discarded.
-Result run(const std::string& args) {
-  Result r;
-  const std::string cmd = std::string("'") + CARGOSLIP_BINARY + "' " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  int st = pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+Result run(const std::string& args) { return cs::test::run_cargoslip(args, false); }
 
 bool have_binary() { return std::filesystem::exists(CARGOSLIP_BINARY); }
 
@@ -37,7 +25,7 @@ bool have_binary() { return std::filesystem::exists(CARGOSLIP_BINARY); }
 TEST(CliTheory, FlowJson) {
   if (!have_binary()) GTEST_SKIP() << "cargoslip not built: " << CARGOSLIP_BINARY;
   Result r = run("theory flow --phi-t 50 --delta 53 --surcharge 30 --theta-a 5 --json");
-  ASSERT_EQ(r.rc, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["phi_f_deg"].get<double>(), 52.9, 0.05);
   EXPECT_NEAR(j["static_roll_deg"].get<double>(), 17.9, 0.05);
@@ -46,26 +34,26 @@ TEST(CliTheory, FlowJson) {
 TEST(CliTheory, SlopeJson) {
   if (!have_binary()) GTEST_SKIP() << "cargoslip not built: " << CARGOSLIP_BINARY;
   Result r = run("theory slope --phi-t 50 --n 0.0266 --effective-roll 20 --json");
-  ASSERT_EQ(r.rc, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["max_surcharge_deg"].get<double>(), 47.8, 0.3);
   EXPECT_TRUE(j["mechanism"].is_string());
   // Cohesionless with a surcharge: max static roll 15 deg.
   r = run("theory slope --phi-t 50 --n 0 --effective-roll 20 --surcharge 30 --json");
-  ASSERT_EQ(r.rc, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.out;
   j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["max_surcharge_deg"].get<double>(), 30.0, 1e-9);
   EXPECT_NEAR(j["max_static_roll_deg"].get<double>(), 15.0, 1e-9);
   // N from tau_c, rho and L (Eq. 7).
   r = run("theory slope --phi-t 50 --tau-c 4.1 --rho 2623 --length 6 --method bishop --json");
-  ASSERT_EQ(r.rc, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NEAR(nlohmann::json::parse(r.out)["n"].get<double>(), 0.02656, 5e-5);
 }
 
 TEST(CliTheory, Table3Json) {
   if (!have_binary()) GTEST_SKIP() << "cargoslip not built: " << CARGOSLIP_BINARY;
   Result r = run("theory --json");
-  ASSERT_EQ(r.rc, 0) << r.out;
+  ASSERT_EQ(r.status, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["flow_property"]["static_roll_deg"].get<double>(), 17.9, 0.05);
   EXPECT_DOUBLE_EQ(j["slope_stability"]["paper_static_roll_deg"].get<double>(), 15.0);
@@ -75,19 +63,19 @@ TEST(CliTheory, Table3Json) {
 // cohesion, and a table that is not increasing in sigma1.
 TEST(CliTheory, BadInputExitCode) {
   if (!have_binary()) GTEST_SKIP() << "cargoslip not built: " << CARGOSLIP_BINARY;
-  EXPECT_EQ(run("theory flow --phi-t 95 --delta 53 --json").rc, 2);
-  EXPECT_EQ(run("theory flow --phi-t 50 --delta 0 --json").rc, 2);
-  EXPECT_EQ(run("theory flow --phi-t 50 --delta 53 --sigma1 89 --rho -2623 --json").rc, 2);
-  EXPECT_EQ(run("theory slope --phi-t 90 --n 0.02 --json").rc, 2);
-  EXPECT_EQ(run("theory slope --phi-t 50 --n -0.02 --json").rc, 2);
-  EXPECT_EQ(run("theory slope --phi-t 50 --tau-c -4.1 --rho 2623 --length 6 --json").rc, 2);
-  EXPECT_EQ(run("theory slope --phi-t 50 --tau-c 4.1 --rho -2623 --length 6 --json").rc, 2);
+  EXPECT_EQ(run("theory flow --phi-t 95 --delta 53 --json").status, 2);
+  EXPECT_EQ(run("theory flow --phi-t 50 --delta 0 --json").status, 2);
+  EXPECT_EQ(run("theory flow --phi-t 50 --delta 53 --sigma1 89 --rho -2623 --json").status, 2);
+  EXPECT_EQ(run("theory slope --phi-t 90 --n 0.02 --json").status, 2);
+  EXPECT_EQ(run("theory slope --phi-t 50 --n -0.02 --json").status, 2);
+  EXPECT_EQ(run("theory slope --phi-t 50 --tau-c -4.1 --rho 2623 --length 6 --json").status, 2);
+  EXPECT_EQ(run("theory slope --phi-t 50 --tau-c 4.1 --rho -2623 --length 6 --json").status, 2);
   const auto tmp = std::filesystem::temp_directory_path() / "cargoslip_theory_bad_table.csv";
   {
     std::ofstream f(tmp);
     f << "sigma1_kPa,phi_t_deg,delta_deg,sigma_c_kPa,tau_c_kPa\n89,50,53,21.7,4.1\n50,52,55,15,3\n";
   }
-  EXPECT_EQ(run("theory flow --table '" + tmp.string() + "' --json").rc, 2);
+  EXPECT_EQ(run("theory flow --table '" + tmp.string() + "' --json").status, 2);
   std::filesystem::remove(tmp);
-  EXPECT_EQ(run("theory flow --table /nonexistent/table.csv --json").rc, 2);
+  EXPECT_EQ(run("theory flow --table /nonexistent/table.csv --json").status, 2);
 }
