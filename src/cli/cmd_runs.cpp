@@ -76,6 +76,7 @@ CS_REGISTER_COMMAND(75, ([](CLI::App& app) {
       }
       std::printf(" %9.1f\n", r.result.wall_seconds);
     }
+    std::fflush(stdout);  // the table first, then the count (stderr is unbuffered)
     std::fprintf(stderr, "%zu runs in %s%s\n", recs.size(), o->db.c_str(),
                  o->origin.empty() ? "" : (" with origin " + o->origin + "*").c_str());
   });
