@@ -2,12 +2,9 @@
 // bad input (missing file, dump without radius) gives exit status 2 and a clear message.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <string>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>

@@ -2,11 +2,8 @@
 // --json), filters by origin, and refuses a missing file with a clear error and exit status 2.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>

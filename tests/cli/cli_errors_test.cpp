@@ -2,8 +2,6 @@
 // (issue 2, acceptance 11).
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <string>
 
 #include <nlohmann/json.hpp>

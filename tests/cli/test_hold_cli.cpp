@@ -3,8 +3,6 @@
 // exit status 2; `--dry-run --json` prints the cost with the contract's keys.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>

@@ -1,13 +1,10 @@
 // Tests of `cargoslip theory ...` through the binary (CARGOSLIP_BINARY): JSON contract and exit codes.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <sys/wait.h>
 
 #include "tests/cli_run.h"
 
