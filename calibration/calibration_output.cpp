@@ -74,7 +74,7 @@ void write_calibration_outputs(const CalibrationResult& r, const MeasuredAngles&
     for (std::size_t i = 0; i < r.runs.size(); ++i) {
       const auto& rec = r.runs[i].run.record;
       os << i << "," << rec.origin << "," << rec.iteration << "," << rec.seed << ","
-         << (rec.result.status == EvalResult::Status::ok ? "ok" : "failed") << "," << (r.runs[i].run.cached ? 1 : 0)
+         << status_name(rec.result.status) << "," << (r.runs[i].run.cached ? 1 : 0)
          << "," << num(r.runs[i].chi2);
       for (auto& n : r.box.names) os << "," << num(rec.params.count(n) ? rec.params.at(n) : NAN);
       for (auto& q : known_quantities()) {

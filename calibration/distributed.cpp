@@ -80,23 +80,6 @@ json load(const fs::path& q) {
 
 void save(const fs::path& q, const json& j) { write_file_atomic(q, j.dump(1) + "\n"); }
 
-json result_to_json(const EvalResult& r) {
-  return {{"status", r.status == EvalResult::Status::ok ? "ok" : "failed"},
-          {"message", r.message},
-          {"values", r.values},
-          {"not_measurable", r.not_measurable},
-          {"wall_seconds", r.wall_seconds}};
-}
-
-EvalResult result_from_json(const json& j) {
-  EvalResult r;
-  r.status = j.value("status", "failed") == "ok" ? EvalResult::Status::ok : EvalResult::Status::failed;
-  r.message = j.value("message", "");
-  r.values = j.value("values", std::map<std::string, double>{});
-  r.not_measurable = j.value("not_measurable", std::map<std::string, std::string>{});
-  r.wall_seconds = j.value("wall_seconds", 0.0);
-  return r;
-}
 
 // Re-queue claims whose process is gone (this host) or whose lease ran out; true if any.
 bool reclaim(json& q, const std::string& host, bool verbose) {

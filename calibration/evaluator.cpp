@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cstdio>
 
+#include <nlohmann/json.hpp>
+
 #include "calibration/synthetic_evaluator.h"
 #include "common/error.h"
 
@@ -46,5 +48,23 @@ const std::vector<std::string>& known_quantities() {
 }
 
 bool is_angle(const std::string& q) { return q == "alpha1" || q == "alpha2" || q == "beta1" || q == "beta2"; }
+
+nlohmann::json result_to_json(const EvalResult& r) {
+  return {{"status", status_name(r.status)},
+          {"message", r.message},
+          {"values", r.values},
+          {"not_measurable", r.not_measurable},
+          {"wall_seconds", r.wall_seconds}};
+}
+
+EvalResult result_from_json(const nlohmann::json& j) {
+  EvalResult r;
+  r.status = j.value("status", "failed") == "ok" ? EvalResult::Status::ok : EvalResult::Status::failed;
+  r.message = j.value("message", "");
+  r.values = j.value("values", std::map<std::string, double>{});
+  r.not_measurable = j.value("not_measurable", std::map<std::string, std::string>{});
+  r.wall_seconds = j.value("wall_seconds", 0.0);
+  return r;
+}
 
 }  // namespace cs::calib

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace cs::calib {
 
 struct EvalRequest {
@@ -26,6 +28,12 @@ struct EvalResult {
   std::map<std::string, std::string> not_measurable;  // quantity -> reason
   double wall_seconds = 0;
 };
+
+/// "ok" or "failed", as the run database, the CSVs and the JSON outputs write a status.
+inline const char* status_name(EvalResult::Status s) { return s == EvalResult::Status::ok ? "ok" : "failed"; }
+/// An evaluation's result as JSON ({status, message, values, not_measurable, wall_seconds}) and back.
+nlohmann::json result_to_json(const EvalResult& r);
+EvalResult result_from_json(const nlohmann::json& j);
 
 class Evaluator {
  public:

@@ -108,7 +108,7 @@ void write_grid_outputs(const GridResult& g, const std::filesystem::path& dir, b
   for (auto& r : g.runs) {
     const auto& rec = r.record;
     std::snprintf(b, sizeof b, "%.6g,%.6g", rec.params.at("mu_s"), rec.params.at("mu_r"));
-    os << b << "," << rec.seed << "," << (rec.result.status == EvalResult::Status::ok ? "ok" : "failed") << ","
+    os << b << "," << rec.seed << "," << status_name(rec.result.status) << ","
        << (r.cached ? 1 : 0);
     for (auto& q : known_quantities()) {
       auto it = rec.result.values.find(q);

@@ -140,7 +140,7 @@ void RunDatabase::save_file(const fs::path& path, const std::vector<EvalRecord>&
       put_str(g, "origin", r.origin);
       put_num<int>(g, "iteration", H5T_NATIVE_INT, H5T_STD_I32LE, r.iteration);
       put_num<unsigned long long>(g, "seed", H5T_NATIVE_ULLONG, H5T_STD_U64LE, r.seed);
-      put_str(g, "status", r.result.status == EvalResult::Status::ok ? "ok" : "failed");
+      put_str(g, "status", status_name(r.result.status));
       put_str(g, "message", r.result.message);
       put_num<double>(g, "wall_seconds", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, r.result.wall_seconds);
       write_map(g, "params", r.params);

@@ -31,20 +31,15 @@ CS_REGISTER_COMMAND(75, ([](CLI::App& app) {
     if (o->json) {
       nlohmann::json runs = nlohmann::json::array();
       for (const auto& r : recs) {
-        nlohmann::json not_measurable = nlohmann::json::object();
-        for (const auto& [q, why] : r.result.not_measurable) not_measurable[q] = why;
-        runs.push_back({{"id", r.id},
-                        {"origin", r.origin},
-                        {"iteration", r.iteration},
-                        {"experiment_hash", r.experiment_hash},
-                        {"code_version", r.code_version},
-                        {"params", r.params},
-                        {"seed", r.seed},
-                        {"status", r.result.status == cs::calib::EvalResult::Status::ok ? "ok" : "failed"},
-                        {"message", r.result.message},
-                        {"values", r.result.values},
-                        {"not_measurable", not_measurable},
-                        {"wall_seconds", r.result.wall_seconds}});
+        nlohmann::json run = {{"id", r.id},
+                              {"origin", r.origin},
+                              {"iteration", r.iteration},
+                              {"experiment_hash", r.experiment_hash},
+                              {"code_version", r.code_version},
+                              {"params", r.params},
+                              {"seed", r.seed}};
+        run.update(cs::calib::result_to_json(r.result));  // status, message, values, not_measurable, wall_seconds
+        runs.push_back(std::move(run));
       }
       std::cout << nlohmann::json{{"database", o->db}, {"count", recs.size()}, {"runs", runs}}.dump(2) << std::endl;
       return;
@@ -67,8 +62,7 @@ CS_REGISTER_COMMAND(75, ([](CLI::App& app) {
         if (it == r.params.end()) std::printf(" %8s", "-");
         else std::printf(" %8.4g", it->second);
       }
-      std::printf(" %6llu %-6s", static_cast<unsigned long long>(r.seed),
-                  r.result.status == cs::calib::EvalResult::Status::ok ? "ok" : "failed");
+      std::printf(" %6llu %-6s", static_cast<unsigned long long>(r.seed), cs::calib::status_name(r.result.status));
       for (const auto& k : vnames) {
         auto it = r.result.values.find(k);
         if (it == r.result.values.end()) std::printf(" %12s", r.result.not_measurable.count(k) ? "n/m" : "-");
