@@ -80,7 +80,6 @@ json load(const fs::path& q) {
 
 void save(const fs::path& q, const json& j) { write_file_atomic(q, j.dump(1) + "\n"); }
 
-
 // Re-queue claims whose process is gone (this host) or whose lease ran out; true if any.
 bool reclaim(json& q, const std::string& host, bool verbose) {
   bool changed = false;

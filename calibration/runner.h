@@ -43,7 +43,6 @@ class Runner {
   /// where it would have ended.
   long spent() const { return spent_.load(); }
   bool budget_left() const { return opt_.budget < 0 || spent_.load() < opt_.budget; }
-  long budget_remaining() const { return opt_.budget < 0 ? 1L << 40 : opt_.budget - spent_.load(); }
   void set_budget(long b) { opt_.budget = b; }
   Evaluator& evaluator() { return ev_; }
   RunDatabase& database() { return db_; }
