@@ -4,7 +4,7 @@
 #   results/calibration/grid-rig-default/run.sh      # start, or continue where it stopped
 # mu_s, mu_r in {0.1, ..., 0.9}, seed 1 at every point, against experiments/measured/rig-default.toml
 # (the grid's best match is reported too). Every finished run goes into the run database
-# runs/rig-default.h5, the one the default-rig calibration (../rig-default/run.sh) uses, so the
+# results/calibration/rig-default.h5 (committed), the one the default-rig calibration (../rig-default/run.sh) uses, so the
 # two share what they have both run; a killed grid rerun with the same command repeats no finished
 # run and resumes the one it was in from its last checkpoint (every 600 s). JOBS runs at once,
 # THREADS threads each (default 2 x 1: both cores). The output (grid.csv, grid.json,
@@ -12,6 +12,5 @@
 set -uo pipefail
 cd "$(dirname "$0")/../../.."
 BIN=${CARGOSLIP_BIN:-build/cargoslip}
-mkdir -p runs
 exec "$BIN" grid experiments/rig.toml --measured experiments/measured/rig-default.toml --seed 1 \
-  --jobs "${JOBS:-2}" --threads "${THREADS:-1}" --db runs/rig-default.h5 --out results/calibration/grid-rig-default/result
+  --jobs "${JOBS:-2}" --threads "${THREADS:-1}" --db "${DB:-results/calibration/rig-default.h5}" --out results/calibration/grid-rig-default/result

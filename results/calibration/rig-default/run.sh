@@ -3,19 +3,20 @@
 #   results/calibration/rig-default/run.sh            # start, or continue where it stopped
 # Target: experiments/measured/rig-default.toml (one run of experiments/rig.toml at the known
 # (mu_s, mu_r) = (0.7, 0.6), seed 3; the search's seeds start at 101). Every finished DEM run goes
-# into the run database runs/rig-default.h5 (not committed: it grows by one record per run); a
-# killed calibration rerun with the same command repeats no finished run, and resumes the run it
-# was in from its last checkpoint (runs/rig-default.h5.checkpoints/, every 600 s). JOBS runs at once,
+# into the run database results/calibration/rig-default.h5 (committed, so that a new checkout
+# carries the runs made so far: session 8 found session 3-7's runs/rig-default.h5, then ignored by
+# git, gone with its machine); a killed calibration rerun with the same command repeats no finished
+# run, and resumes the run it was in from its last checkpoint (results/calibration/
+# rig-default.h5.checkpoints/, every 600 s; committed at the end of a session). JOBS runs at once,
 # THREADS threads each (default 1 x 1: one core, leaving the other to the user; 2 x 1 uses both).
 set -uo pipefail
 cd "$(dirname "$0")/../../.."
 BIN=${CARGOSLIP_BIN:-build/cargoslip}
-mkdir -p runs
 # 1. The four angles only (the acceptance's calibration), then 2. the same plus the optional extra
 #    targets (middle-chamber mass, discharge time, settled heap angles) on the same database, to show
 #    whether they narrow the region: it reuses every run of the first and adds what it asks for.
 common=(--experiment experiments/rig.toml --seed 101 --jobs "${JOBS:-1}" --threads "${THREADS:-1}"
-        --db runs/rig-default.h5)
+        --db "${DB:-results/calibration/rig-default.h5}")
 "$BIN" calibrate experiments/measured/rig-default.toml "${common[@]}" --targets alpha1,alpha2,beta1,beta2 \
   --budget "${BUDGET:-30}" --out results/calibration/rig-default/result-angles || exit
 exec "$BIN" calibrate experiments/measured/rig-default.toml "${common[@]}" \
