@@ -29,6 +29,17 @@ std::unique_ptr<Evaluator> make_evaluator(const std::string& experiment, int thr
   return f(experiment, threads);
 }
 
+std::string describe_request(const std::map<std::string, double>& params, std::uint64_t seed) {
+  std::string p;
+  char buf[96];
+  for (auto& [k, v] : params) {
+    std::snprintf(buf, sizeof buf, "%s=%.4g ", k.c_str(), v);
+    p += buf;
+  }
+  std::snprintf(buf, sizeof buf, "seed=%llu", static_cast<unsigned long long>(seed));
+  return p + buf;
+}
+
 std::string content_hash(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : text) {

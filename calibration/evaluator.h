@@ -46,6 +46,11 @@ class Evaluator {
   /// killed calibration or grid, run again, resumes its unfinished evaluations from there.
   /// Evaluators that cannot checkpoint ignore it.
   virtual void set_checkpoints(const std::string& /*dir*/, double /*every_s*/) {}
+  /// Progress lines on stderr from each run in flight (phase, simulated time, particles, kinetic
+  /// energy, time left; phase starts and ends), every `every_s` seconds of wall clock, each line
+  /// starting with the run's parameters and seed; 0: none (the default). Evaluators whose runs
+  /// report no progress ignore it.
+  virtual void set_progress(double /*every_s*/) {}
 };
 
 using EvaluatorFactory =
@@ -59,6 +64,9 @@ EvaluatorFactory& rig_evaluator_factory();
 /// analytic SyntheticRigEvaluator; anything else goes to rig_evaluator_factory(), and if that
 /// is unset: InputError "experiment = <path>: rig evaluator not available ...".
 std::unique_ptr<Evaluator> make_evaluator(const std::string& experiment, int threads);
+
+/// "mu_r=0.625 mu_s=0.625 seed=101": an evaluation's parameters (%.4g) and seed, for log lines.
+std::string describe_request(const std::map<std::string, double>& params, std::uint64_t seed);
 
 /// 64-bit FNV-1a of a text as 16 hex digits: the experiment hash helper for implementers.
 std::string content_hash(const std::string& text);

@@ -19,12 +19,7 @@ void Runner::print_progress(const EvalRecord& rec, long earlier) {
   ++done_;
   wall_sum_ += rec.result.wall_seconds;
   const long run_no = earlier + done_;  // this calibration's runs so far, an earlier process's included
-  std::string p;
   char buf[96];
-  for (auto& [k, v] : rec.params) {
-    std::snprintf(buf, sizeof buf, "%s=%.4g ", k.c_str(), v);
-    p += buf;
-  }
   std::string of;
   std::string left;
   if (opt_.budget >= 0) {
@@ -38,9 +33,8 @@ void Runner::print_progress(const EvalRecord& rec, long earlier) {
       left = buf;
     }
   }
-  std::fprintf(stderr, "calibration: run %ld%s: %sseed=%llu %s (%.1f s%s%s)%s\n", run_no, of.c_str(), p.c_str(),
-               static_cast<unsigned long long>(rec.seed),
-               rec.result.status == EvalResult::Status::ok ? "ok" : "FAILED", rec.result.wall_seconds,
+  std::fprintf(stderr, "calibration: run %ld%s: %s %s (%.1f s%s%s)%s\n", run_no, of.c_str(),
+               describe_request(rec.params, rec.seed).c_str(), rec.result.status == EvalResult::Status::ok ? "ok" : "FAILED", rec.result.wall_seconds,
                rec.result.message.empty() ? "" : "; ", rec.result.message.c_str(), left.c_str());
 }
 

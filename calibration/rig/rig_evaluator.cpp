@@ -30,7 +30,9 @@ class RigEvaluator final : public Evaluator {
     experiment::RigOverrides o = overrides_from_request(req);
     o.threads = threads_;
     experiment::RunOptions opt;
-    opt.quiet = true;
+    opt.quiet = progress_every_ <= 0;
+    opt.progress_interval_s = progress_every_;
+    opt.progress_label = "[" + describe_request(req.params, req.seed) + "]";
     opt.snapshots = false;
     opt.save_state_after = "";
     std::optional<fs::path> folder;
@@ -74,6 +76,10 @@ class RigEvaluator final : public Evaluator {
     checkpoint_dir_ = dir;
     checkpoint_every_ = every_s;
   }
+  void set_progress(double every_s) override {
+    require(std::isfinite(every_s) && every_s >= 0, "--progress-every", every_s, "must be >= 0 seconds");
+    progress_every_ = every_s;
+  }
   std::vector<std::string> parameter_names() const override {
     return {"mu_s", "mu_r", "restitution", "wall_friction"};
   }
@@ -84,6 +90,7 @@ class RigEvaluator final : public Evaluator {
   int threads_;
   fs::path checkpoint_dir_;
   double checkpoint_every_ = 600;
+  double progress_every_ = 0;  // 0: quiet
 
   static void remove_folder(const fs::path& f) {
     std::error_code ec;

@@ -21,7 +21,7 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
     std::string engine = "cargoslip";
     double uncertainty = 0.5;
     bool json = false, no_checkpoints = false;
-    double checkpoint_every = 600;
+    double checkpoint_every = 600, progress_every = 60;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("EXPERIMENT", o->experiment, "experiment file, or 'synthetic'")->required();
@@ -40,6 +40,10 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
                   "run, asked for again, resumes from its last one")
       ->capture_default_str();
   sub->add_flag("--no-checkpoints", o->no_checkpoints, "write no checkpoints of the rig runs");
+  sub->add_option("--progress-every", o->progress_every,
+                  "seconds of wall clock between the progress lines (stderr) of each rig run in flight, each "
+                  "starting with its parameters and seed; 0: none")
+      ->capture_default_str();
   sub->add_flag("--json", o->json, "print the result as one JSON object on stdout");
   sub->add_option("--engine", o->engine, "cargoslip (default) or liggghts (each run: mpirun -np N liggghts)");
   sub->add_option("--np", o->np, "MPI ranks of each LIGGGHTS run (with --engine liggghts)");
@@ -51,6 +55,7 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
     auto ev = o->engine == "liggghts" ? cs::liggghts::make_liggghts_evaluator(o->experiment, o->np)
                                       : make_evaluator(o->experiment, o->threads);
     if (!o->no_checkpoints) ev->set_checkpoints(o->db + ".checkpoints", o->checkpoint_every);
+    ev->set_progress(o->progress_every);
     RunDatabase db(o->db);
     // Under `mpirun -np K`: rank 0 runs the grid, ranks 1..K-1 run its evaluations.
     Distributed dist(*ev, db, MpiEnv::detect(), DistributedOptions{"grid", 60, 0.05, 120, !o->json});

@@ -17,7 +17,7 @@ void Progress::update(const std::string& phase, double sim_time, std::size_t par
   char left[64] = "?";
   const double t_left = time_left(elapsed, fraction_start_, fraction);
   if (t_left >= 0) std::snprintf(left, sizeof left, "%.0f s", t_left);
-  std::fprintf(stderr, "[%s] t = %.3f s  particles = %zu  KE = %.4g J  phase %.0f%%  left <= %s\n", phase.c_str(),
+  std::fprintf(stderr, "%s[%s] t = %.3f s  particles = %zu  KE = %.4g J  phase %.0f%%  left <= %s\n", label_.c_str(), phase.c_str(),
                sim_time, particles, ke, fraction >= 0 ? 100.0 * fraction : 0.0, left);
 }
 
@@ -28,7 +28,7 @@ double Progress::time_left(double elapsed_s, double fraction_at_start, double fr
 }
 
 void Progress::event(const std::string& text) const {
-  if (enabled_) std::fprintf(stderr, "%s\n", text.c_str());
+  if (enabled_) std::fprintf(stderr, "%s%s\n", label_.c_str(), text.c_str());
 }
 
 }  // namespace cs

@@ -9,7 +9,9 @@ namespace cs {
 
 class Progress {
  public:
-  explicit Progress(bool enabled = true, double interval_s = 2.0) : enabled_(enabled), interval_(interval_s) {}
+  /// `label`, if any, starts every line (e.g. which of a calibration's runs in flight it is).
+  explicit Progress(bool enabled = true, double interval_s = 2.0, std::string label = "")
+      : enabled_(enabled), interval_(interval_s), label_(label.empty() ? label : label + " ") {}
   void set_enabled(bool e) { enabled_ = e; }
   /// Print a line if the interval has passed. fraction in [0,1] of the current phase's
   /// budget (for the time-left estimate); negative when unknown.
@@ -25,6 +27,7 @@ class Progress {
  private:
   bool enabled_;
   double interval_;
+  std::string label_;  // "" or the label and a space
   std::chrono::steady_clock::time_point last_{}, phase_start_{};
   std::string phase_;
   double fraction_start_ = 0;  // the phase's fraction when this process first saw it

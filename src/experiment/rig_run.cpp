@@ -126,7 +126,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   RigOutcome out;
   out.experiment = with_overrides(e0, o);
   const Experiment& e = out.experiment;
-  Progress progress(!opt.quiet);
+  Progress progress(!opt.quiet, opt.progress_interval_s, opt.progress_label);
 
   // Which phases to run.
   std::size_t first = 0;

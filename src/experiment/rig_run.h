@@ -28,6 +28,8 @@ struct RunOptions {
   std::optional<std::filesystem::path> out_dir;  // none: nothing is written
   bool snapshots = true;                         // HDF5/XDMF series (only with out_dir)
   bool quiet = false;                            // no progress lines
+  double progress_interval_s = 2.0;              // seconds of wall clock between progress lines
+  std::string progress_label;                    // starts every progress line ("" none)
   std::string save_state_after = "settle";       // phase whose end state is kept/saved ("" none)
   bool keep_states = false;                      // return the saved and final engine states
   // Restart: continue from `restart` (or the state file `restart_file`), saved at the end of

@@ -32,7 +32,9 @@ TEST(RigEvaluatorCheckpoints, AStoppedEvaluationResumesToTheUninterruptedResult)
   EvalRequest req;
   req.params = {{"mu_s", 0.7}, {"mu_r", 0.6}};
   req.seed = 3;
+  testing::internal::CaptureStderr();
   const EvalResult plain = make_rig_evaluator(kRig, 1)->evaluate(req);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "") << "an evaluator prints no progress unless asked";
   ASSERT_EQ(plain.status, EvalResult::Status::ok) << plain.message;
 
   const fs::path dir = fs::temp_directory_path() / ("cs_eval_ckpt_" + std::to_string(::getpid()));
@@ -65,6 +67,37 @@ TEST(RigEvaluatorCheckpoints, AStoppedEvaluationResumesToTheUninterruptedResult)
 TEST(RigEvaluatorCheckpoints, ANegativeIntervalIsAnError) {
   auto ev = make_rig_evaluator(kRig, 1);
   EXPECT_THROW(ev->set_checkpoints("/tmp/x", -5), cs::InputError);
+}
+
+// Asked for progress (a calibration's or grid's --progress-every), each run in flight reports its
+// phases and, at the interval, its simulated time, particles and kinetic energy, on lines that
+// start with the run's parameters and seed, so that K runs at once can be told apart in one log.
+TEST(RigEvaluatorProgress, EveryLineNamesItsRun) {
+  auto ev = make_rig_evaluator(kRig, 1);
+  EXPECT_THROW(ev->set_progress(-1), cs::InputError);
+  ev->set_progress(1e-3);
+  EvalRequest req;
+  req.params = {{"mu_s", 0.4}, {"mu_r", 0.3}};
+  req.seed = 2;
+  testing::internal::CaptureStderr();
+  const EvalResult r = ev->evaluate(req);
+  const std::string err = testing::internal::GetCapturedStderr();
+  ASSERT_EQ(r.status, EvalResult::Status::ok) << r.message;
+  const std::string label = "[mu_r=0.3 mu_s=0.4 seed=2] ";
+  std::size_t lines = 0, updates = 0;
+  for (std::size_t a = 0; a < err.size();) {
+    const std::size_t e = err.find('\n', a);
+    const std::string line = err.substr(a, e == std::string::npos ? std::string::npos : e - a);
+    a = e == std::string::npos ? err.size() : e + 1;
+    ++lines;
+    EXPECT_EQ(line.rfind(label, 0), 0u) << line;
+    updates += line.find("particles = ") != std::string::npos && line.find(" KE = ") != std::string::npos &&
+               line.find("left <= ") != std::string::npos;
+  }
+  EXPECT_NE(err.find(label + "[fill] start: t = 0 s"), std::string::npos) << err.substr(0, 2000);
+  EXPECT_NE(err.find(label + "[discharge] end ("), std::string::npos);
+  EXPECT_GT(updates, 3u);
+  EXPECT_GT(lines, updates);
 }
 
 // The run database keys runs by the experiment hash: editing a comment in the experiment file,

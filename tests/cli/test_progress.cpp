@@ -21,3 +21,22 @@ TEST(Progress, TimeLeftUnknownWithTooLittleToGoOn) {
   EXPECT_LT(cs::Progress::time_left(10, 0.0, -1.0), 0);  // fraction unknown
   EXPECT_LT(cs::Progress::time_left(10, 0.0, 1.5), 0);
 }
+
+TEST(Progress, ALabelStartsEveryLine) {
+  cs::Progress labelled(true, 0.0, "[run 7]");
+  testing::internal::CaptureStderr();
+  labelled.event("[fill] start");
+  labelled.update("fill", 1.5, 10, 2.0, 0.5, true);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(),
+            "[run 7] [fill] start\n"
+            "[run 7] [fill] t = 1.500 s  particles = 10  KE = 2 J  phase 50%  left <= ?\n");
+  cs::Progress plain(true, 0.0);
+  testing::internal::CaptureStderr();
+  plain.event("[fill] start");
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "[fill] start\n");
+  cs::Progress off(false, 0.0, "[run 7]");
+  testing::internal::CaptureStderr();
+  off.event("x");
+  off.update("fill", 1.5, 10, 2.0, 0.5, true);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+}
