@@ -224,12 +224,11 @@ struct Calibrator {
     return a;
   }
 
-  std::vector<std::uint64_t> seeds_for(const std::vector<double>& x, int count) const {
+  // The seeds of a point's replicates: the search's first `count` seeds, the same at every point
+  // (a point met again, or one the grid or another calibration ran, is a database hit).
+  std::vector<std::uint64_t> seeds_for(int count) const {
     std::vector<std::uint64_t> s;
-    auto p = make_params(box, x, o.fixed);
-    for (std::uint64_t seed = o.seed; static_cast<int>(s.size()) < count; ++seed)
-      if (count == 1 ? true : true) s.push_back(seed);
-    (void)p;
+    for (int k = 0; k < count; ++k) s.push_back(o.seed + static_cast<std::uint64_t>(k));
     return s;
   }
 
@@ -308,9 +307,7 @@ struct Calibrator {
     auto design = initial_design();
     ensure_scatter(design[0], 0);  // (the scatter seeds of the centre are design runs too)
     int R = std::max(1, o.replicates);
-    std::vector<std::vector<std::uint64_t>> seeds;
-    for (auto& x : design) seeds.push_back(seeds_for(x, R));
-    run_points(design, seeds, 0);
+    run_points(design, std::vector<std::vector<std::uint64_t>>(design.size(), seeds_for(R)), 0);
     refresh_scatter(0);
     push_history("design", best_x, {});
     Analysis a;
@@ -356,7 +353,7 @@ struct Calibrator {
       }
       std::vector<std::vector<std::uint64_t>> ps;
       for (auto& x : props) {
-        if (R > 1) ps.push_back(seeds_for(x, R));
+        if (R > 1) ps.push_back(seeds_for(R));
         else ps.push_back({next_seed(x, it)});
       }
       run_points(props, ps, it);
@@ -394,7 +391,7 @@ struct Calibrator {
     auto f = [](unsigned nn, const double* x, double*, void* data) -> double {
       auto* ctx = static_cast<Ctx*>(data);
       std::vector<double> xv(x, x + nn);
-      auto res = ctx->c->run_points({xv}, {ctx->c->seeds_for(xv, ctx->R)}, *ctx->stage);
+      auto res = ctx->c->run_points({xv}, {ctx->c->seeds_for(ctx->R)}, *ctx->stage);
       if (!res[0]) throw nlopt::forced_stop();  // the budget is spent
       double c = ctx->c->obj.chi2(*res[0]);
       ctx->c->push_history(ctx->name, ctx->c->best_x, {});
