@@ -34,7 +34,8 @@ void Runner::print_progress(const EvalRecord& rec, long earlier) {
     }
   }
   std::fprintf(stderr, "calibration: run %ld%s: %s %s (%.1f s%s%s)%s\n", run_no, of.c_str(),
-               describe_request(rec.params, rec.seed).c_str(), rec.result.status == EvalResult::Status::ok ? "ok" : "FAILED", rec.result.wall_seconds,
+               describe_request(rec.params, rec.seed).c_str(),
+               rec.result.status == EvalResult::Status::ok ? "ok" : "FAILED", rec.result.wall_seconds,
                rec.result.message.empty() ? "" : "; ", rec.result.message.c_str(), left.c_str());
 }
 

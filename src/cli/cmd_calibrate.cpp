@@ -6,6 +6,7 @@
 #include "calibration/calibrate.h"
 #include "calibration/distributed.h"
 #include "cli/command.h"
+#include "cli/rig_run_flags.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "liggghts/evaluator.h"
@@ -19,8 +20,8 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
     int replicates = 0, jobs = 1, threads = 1, np = 1;
     std::string engine = "cargoslip";
     std::uint64_t seed = 1;
-    bool json = false, no_checkpoints = false;
-    double checkpoint_every = 600, progress_every = 60;
+    bool json = false;
+    cs::cli::RigRunFlags rig;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("MEASURED", o->measured, "measured-angles TOML file")->required();
@@ -41,15 +42,7 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
   sub->add_option("--out", o->out, "output folder");
   sub->add_option("--jobs", o->jobs, "evaluations at once");
   sub->add_option("--threads", o->threads, "threads per evaluation");
-  sub->add_option("--checkpoint-every", o->checkpoint_every,
-                  "seconds of wall clock between checkpoints of each rig run (in <db>.checkpoints/): a killed "
-                  "run, asked for again, resumes from its last one")
-      ->capture_default_str();
-  sub->add_flag("--no-checkpoints", o->no_checkpoints, "write no checkpoints of the rig runs");
-  sub->add_option("--progress-every", o->progress_every,
-                  "seconds of wall clock between the progress lines (stderr) of each rig run in flight, each "
-                  "starting with its parameters and seed; 0: none")
-      ->capture_default_str();
+  o->rig.add_to(sub);
   sub->add_flag("--json", o->json, "print calibration.json on stdout");
   sub->add_option("--engine", o->engine, "cargoslip (default) or liggghts (each run: mpirun -np N liggghts)");
   sub->add_option("--np", o->np, "MPI ranks of each LIGGGHTS run (with --engine liggghts)");
@@ -83,8 +76,7 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
     std::string exp = o->experiment.empty() ? m.experiment_path.string() : o->experiment;
     cs::require(o->engine == "cargoslip" || o->engine == "liggghts", "--engine", o->engine, "known: cargoslip, liggghts");
     auto ev = o->engine == "liggghts" ? cs::liggghts::make_liggghts_evaluator(exp, o->np) : make_evaluator(exp, o->threads);
-    if (!o->no_checkpoints) ev->set_checkpoints(o->db + ".checkpoints", o->checkpoint_every);
-    ev->set_progress(o->progress_every);
+    o->rig.apply(*ev, o->db);
     RunDatabase db(o->db);
     // Under `mpirun -np K`: rank 0 runs the search, ranks 1..K-1 run its evaluations.
     Distributed dist(*ev, db, MpiEnv::detect(), DistributedOptions{"calibrate", 60, 0.05, 120, !o->json});

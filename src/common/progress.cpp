@@ -17,8 +17,8 @@ void Progress::update(const std::string& phase, double sim_time, std::size_t par
   char left[64] = "?";
   const double t_left = time_left(elapsed, fraction_start_, fraction);
   if (t_left >= 0) std::snprintf(left, sizeof left, "%.0f s", t_left);
-  std::fprintf(stderr, "%s[%s] t = %.3f s  particles = %zu  KE = %.4g J  phase %.0f%%  left <= %s\n", label_.c_str(), phase.c_str(),
-               sim_time, particles, ke, fraction >= 0 ? 100.0 * fraction : 0.0, left);
+  std::fprintf(stderr, "%s[%s] t = %.3f s  particles = %zu  KE = %.4g J  phase %.0f%%  left <= %s\n", label_.c_str(),
+               phase.c_str(), sim_time, particles, ke, fraction >= 0 ? 100.0 * fraction : 0.0, left);
 }
 
 double Progress::time_left(double elapsed_s, double fraction_at_start, double fraction) {
