@@ -2,12 +2,14 @@
 // (Figure 10 analogue) and the grid's best match to a measured file. With --point and
 // --write-measured it runs one point and writes a measured-angles file with its truth (demo files).
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "calibration/calibrate.h"
 #include "calibration/distributed.h"
 #include "calibration/grid.h"
 #include "cli/command.h"
+#include "cli/rig_run_flags.h"
 #include "common/error.h"
 #include "common/files.h"
 #include "liggghts/evaluator.h"
@@ -20,8 +22,8 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
     int jobs = 1, threads = 1, np = 1;
     std::string engine = "cargoslip";
     double uncertainty = 0.5;
-    bool json = false, no_checkpoints = false;
-    double checkpoint_every = 600, progress_every = 60;
+    bool json = false;
+    cs::cli::RigRunFlags rig;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("EXPERIMENT", o->experiment, "experiment file, or 'synthetic'")->required();
@@ -35,15 +37,7 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
   sub->add_option("--point", o->point, "instead of the grid: one point, e.g. mu_s=0.7,mu_r=0.6");
   sub->add_option("--write-measured", o->write_measured, "with --point: write a measured file of its values");
   sub->add_option("--uncertainty", o->uncertainty, "with --write-measured: uncertainty_deg of each angle");
-  sub->add_option("--checkpoint-every", o->checkpoint_every,
-                  "seconds of wall clock between checkpoints of each rig run (in <db>.checkpoints/): a killed "
-                  "run, asked for again, resumes from its last one")
-      ->capture_default_str();
-  sub->add_flag("--no-checkpoints", o->no_checkpoints, "write no checkpoints of the rig runs");
-  sub->add_option("--progress-every", o->progress_every,
-                  "seconds of wall clock between the progress lines (stderr) of each rig run in flight, each "
-                  "starting with its parameters and seed; 0: none")
-      ->capture_default_str();
+  o->rig.add_to(sub);
   sub->add_flag("--json", o->json, "print the result as one JSON object on stdout");
   sub->add_option("--engine", o->engine, "cargoslip (default) or liggghts (each run: mpirun -np N liggghts)");
   sub->add_option("--np", o->np, "MPI ranks of each LIGGGHTS run (with --engine liggghts)");
@@ -54,8 +48,7 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
     cs::require(o->engine == "cargoslip" || o->engine == "liggghts", "--engine", o->engine, "known: cargoslip, liggghts");
     auto ev = o->engine == "liggghts" ? cs::liggghts::make_liggghts_evaluator(o->experiment, o->np)
                                       : make_evaluator(o->experiment, o->threads);
-    if (!o->no_checkpoints) ev->set_checkpoints(o->db + ".checkpoints", o->checkpoint_every);
-    ev->set_progress(o->progress_every);
+    o->rig.apply(*ev, o->db);
     RunDatabase db(o->db);
     // Under `mpirun -np K`: rank 0 runs the grid, ranks 1..K-1 run its evaluations.
     Distributed dist(*ev, db, MpiEnv::detect(), DistributedOptions{"grid", 60, 0.05, 120, !o->json});
@@ -79,8 +72,24 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
       auto out = runner.run({req});
       const auto& res = out[0]->record.result;
       cs::require(res.status == EvalResult::Status::ok, "point", o->point, "the run failed: " + res.message);
+      // A measured file needs all four angles (read_measured refuses one without): write none rather
+      // than one that cannot be read.
+      if (!o->write_measured.empty())
+        for (const char* a : {"alpha1", "alpha2", "beta1", "beta2"}) {
+          auto why = res.not_measurable.find(a);
+          cs::require(res.values.count(a) > 0, "point", o->point,
+                      std::string("--write-measured needs all four angles, and this run's ") + a +
+                          " is not measurable (" + (why == res.not_measurable.end() ? "not reported" : why->second) +
+                          "): no file written");
+        }
       MeasuredAngles m;
+      // A measured file names its experiment relative to its own folder (read_measured's rule).
       m.experiment = o->experiment;
+      if (o->experiment.rfind("synthetic", 0) != 0 && !std::filesystem::path(o->experiment).is_absolute())
+        m.experiment = std::filesystem::absolute(o->experiment)
+                           .lexically_normal()
+                           .lexically_relative(std::filesystem::absolute(o->write_measured).lexically_normal().parent_path())
+                           .string();
       for (auto& [q, v] : res.values) {
         double u = o->uncertainty;
         if (q == "middle_mass_kg") u = 50;

@@ -430,6 +430,22 @@ TEST(BadInput, MeasuredFileErrorsNameTheProblem) {
                "extra.heap_mass");
 }
 
+// A measured file names its experiment relative to its own folder, so `cargoslip calibrate FILE`
+// without --experiment finds it from any working directory: every measured file in the project.
+TEST(MeasuredFiles, EachNamesAnExperimentThatExists) {
+  const std::filesystem::path dir = std::filesystem::path(CARGOSLIP_SOURCE_DIR) / "experiments" / "measured";
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    ++files;
+    const MeasuredAngles m = read_measured(e.path());
+    if (m.experiment.rfind("synthetic", 0) == 0) continue;
+    EXPECT_TRUE(std::filesystem::is_regular_file(m.experiment_path))
+        << e.path() << ": experiment = " << m.experiment << " resolves to " << m.experiment_path;
+  }
+  EXPECT_GE(files, 3u);
+}
+
 TEST(BadInput, UnknownParameterAndInvertedBounds) {
   EXPECT_THROW(parse_bounds("mu_s=0.9:0.2"), cs::InputError);
   EXPECT_THROW(parse_bounds("mu_s=0.1"), cs::InputError);

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/cli_run.h"
+#include "calibration/measured.h"
 #include "calibration/run_database.h"
 
 using namespace cs::calib;
@@ -79,4 +80,19 @@ TEST(RunsCli, AMissingDatabaseIsAnErrorNamingIt) {
   EXPECT_EQ(o.status, 2);
   EXPECT_NE(o.out.find("DB = /nonexistent/runs.h5"), std::string::npos) << o.out;
   EXPECT_FALSE(fs::exists("/nonexistent/runs.h5"));
+}
+
+// `cargoslip grid --point ... --write-measured FILE` writes a file `calibrate` can read, or none:
+// a run without all four angles (this tiny rig's, at this seed) is an error naming the angle.
+TEST(GridCli, WriteMeasuredRefusesARunWithoutAllFourAngles) {
+  const fs::path dir = fs::temp_directory_path() / ("cs_write_measured_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string rig = std::string(CARGOSLIP_SOURCE_DIR) + "/experiments/rig-test.toml";
+  const fs::path file = dir / "targets" / "m.toml";
+  const Output r = run_cli("grid '" + rig + "' --point mu_s=0.7,mu_r=0.6 --seed 5 --progress-every 0 --db '" +
+                           (dir / "db.h5").string() + "' --write-measured '" + file.string() + "'");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("alpha1 is not measurable"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(file));
+  fs::remove_all(dir);
 }

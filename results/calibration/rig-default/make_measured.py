@@ -43,7 +43,7 @@ for f in sys.argv[2:]:
     lines.append("#   " + f)
 lines.append("# Each uncertainty is the sample sd of the replicate runs above (the same parameters, other")
 lines.append("# seeds), at least the floor %s." % ", ".join("%s %g" % kv for kv in FLOOR.items()))
-lines += ['experiment = "experiments/rig.toml"', "", "[angles]"]
+lines += ['experiment = "../rig.toml"   # relative to this file', "", "[angles]"]
 for a in ("alpha1", "alpha2", "beta1", "beta2"):
     u, xs = unc(a)
     lines.append("%s = { deg = %.4f, uncertainty_deg = %.2f }   # replicates %s" % (a, t[a], u, ", ".join("%.2f" % x for x in xs)))
