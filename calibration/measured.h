@@ -1,5 +1,5 @@
 // cargoslip calibration: the measured-angles file (TOML) that a calibration fits to.
-//   experiment = "experiments/rig.toml"        # or "synthetic"
+//   experiment = "../rig.toml"   # relative to this file (or absolute), or "synthetic"
 //   [angles]   alpha1 = { deg = 41.0, uncertainty_deg = 1.0 }  ... all four required
 //   [extra]    middle_mass_kg = { value = 1500, uncertainty = 50 }  (optional: middle_mass_kg,
 //              discharge_time_s, settled_left_deg, settled_right_deg)
