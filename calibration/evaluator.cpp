@@ -16,8 +16,12 @@ EvaluatorFactory& rig_evaluator_factory() {
   return f;
 }
 
+bool is_synthetic_experiment(const std::string& experiment) {
+  return experiment == "synthetic" || experiment.rfind("synthetic:", 0) == 0;
+}
+
 std::unique_ptr<Evaluator> make_evaluator(const std::string& experiment, int threads) {
-  if (experiment == "synthetic" || experiment.rfind("synthetic:", 0) == 0) {
+  if (is_synthetic_experiment(experiment)) {
     SyntheticConfig cfg = SyntheticConfig::parse(experiment == "synthetic" ? "" : experiment.substr(10));
     return std::make_unique<SyntheticRigEvaluator>(cfg);
   }

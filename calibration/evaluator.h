@@ -60,8 +60,11 @@ using EvaluatorFactory =
 /// knows the experiment room, e.g. at static-initialisation time in the CLI). Empty until then.
 EvaluatorFactory& rig_evaluator_factory();
 
-/// "synthetic" (optionally "synthetic:key=value,...", see synthetic_evaluator.h) gives the
-/// analytic SyntheticRigEvaluator; anything else goes to rig_evaluator_factory(), and if that
+/// True for "synthetic" and "synthetic:key=value,..." (see synthetic_evaluator.h): the names of
+/// the analytic stand-in, not of a file. A file merely named "synthetic-rig.toml" is a file.
+bool is_synthetic_experiment(const std::string& experiment);
+
+/// A synthetic experiment (is_synthetic_experiment) gives the analytic SyntheticRigEvaluator; anything else goes to rig_evaluator_factory(), and if that
 /// is unset: InputError "experiment = <path>: rig evaluator not available ...".
 std::unique_ptr<Evaluator> make_evaluator(const std::string& experiment, int threads);
 

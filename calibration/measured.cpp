@@ -104,8 +104,7 @@ MeasuredAngles parse_measured(const std::string& text, const std::filesystem::pa
     m.truth = tr;
   }
   require(!m.experiment.empty(), "experiment", "(missing)", "the measured file must name its experiment");
-  if (m.experiment == "synthetic" || m.experiment.rfind("synthetic:", 0) == 0 || source.empty() ||
-      std::filesystem::path(m.experiment).is_absolute())
+  if (is_synthetic_experiment(m.experiment) || source.empty() || std::filesystem::path(m.experiment).is_absolute())
     m.experiment_path = m.experiment;
   else
     m.experiment_path = source.parent_path() / m.experiment;
@@ -121,7 +120,8 @@ std::string format_measured(const MeasuredAngles& m) {
   os.precision(10);
   os << "# measured angles (cargoslip calibration input)\n";
   os << "experiment = \"" << m.experiment << "\"\n\n[angles]\n";
-  for (const char* a : {"alpha1", "alpha2", "beta1", "beta2"}) {
+  for (const auto& a : known_quantities()) {
+    if (!is_angle(a)) continue;
     auto it = m.targets.find(a);
     if (it != m.targets.end())
       os << a << " = { deg = " << it->second.value << ", uncertainty_deg = " << it->second.uncertainty << " }\n";
@@ -139,6 +139,13 @@ std::string format_measured(const MeasuredAngles& m) {
     if (m.truth->seed) os << "seed = " << *m.truth->seed << "\n";
   }
   return os.str();
+}
+
+std::string experiment_relative_to(const std::string& experiment, const std::filesystem::path& measured_file) {
+  namespace fs = std::filesystem;
+  if (is_synthetic_experiment(experiment) || fs::path(experiment).is_absolute()) return experiment;
+  const fs::path folder = fs::absolute(measured_file).lexically_normal().parent_path();
+  return fs::absolute(experiment).lexically_normal().lexically_relative(folder).generic_string();
 }
 
 }  // namespace cs::calib

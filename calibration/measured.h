@@ -36,4 +36,9 @@ MeasuredAngles parse_measured(const std::string& toml_text, const std::filesyste
 MeasuredAngles read_measured(const std::filesystem::path& path);
 std::string format_measured(const MeasuredAngles& m);
 
+/// The inverse of parse_measured's resolving rule: what a measured file written to
+/// `measured_file` must say so that it names `experiment` (a path from the working directory,
+/// an absolute path, or a synthetic name, which is returned unchanged, as is an absolute path).
+std::string experiment_relative_to(const std::string& experiment, const std::filesystem::path& measured_file);
+
 }  // namespace cs::calib

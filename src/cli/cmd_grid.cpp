@@ -74,22 +74,16 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
       cs::require(res.status == EvalResult::Status::ok, "point", o->point, "the run failed: " + res.message);
       // A measured file needs all four angles (read_measured refuses one without): write none rather
       // than one that cannot be read.
-      if (!o->write_measured.empty())
-        for (const char* a : {"alpha1", "alpha2", "beta1", "beta2"}) {
-          auto why = res.not_measurable.find(a);
-          cs::require(res.values.count(a) > 0, "point", o->point,
-                      std::string("--write-measured needs all four angles, and this run's ") + a +
-                          " is not measurable (" + (why == res.not_measurable.end() ? "not reported" : why->second) +
-                          "): no file written");
-        }
+      for (const auto& a : known_quantities()) {
+        if (!is_angle(a)) continue;
+        auto why = res.not_measurable.find(a);
+        cs::require(res.values.count(a) > 0, "point", o->point,
+                    "--write-measured needs all four angles, and this run's " + a + " is not measurable (" +
+                        (why == res.not_measurable.end() ? "not reported" : why->second) + "): no file written");
+      }
       MeasuredAngles m;
       // A measured file names its experiment relative to its own folder (read_measured's rule).
-      m.experiment = o->experiment;
-      if (o->experiment.rfind("synthetic", 0) != 0 && !std::filesystem::path(o->experiment).is_absolute())
-        m.experiment = std::filesystem::absolute(o->experiment)
-                           .lexically_normal()
-                           .lexically_relative(std::filesystem::absolute(o->write_measured).lexically_normal().parent_path())
-                           .string();
+      m.experiment = experiment_relative_to(o->experiment, o->write_measured);
       for (auto& [q, v] : res.values) {
         double u = o->uncertainty;
         if (q == "middle_mass_kg") u = 50;
