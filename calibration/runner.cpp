@@ -50,12 +50,11 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
     if (dup) continue;
     if (auto r = db_.find(hash, reqs[i].params, reqs[i].seed)) {
       out[i] = RunOutcome{*r, true};
-      hits_++;
+      const std::string key = record_key(hash, r->params, r->seed);
+      std::lock_guard<std::mutex> g(counted_mu_);
+      if (hit_keys_.insert(key).second) ++hits_;
       // A run this calibration made before it was stopped spent budget then: it counts now too.
-      if (!opt_.origin.empty() && r->origin == opt_.origin) {
-        std::lock_guard<std::mutex> g(counted_mu_);
-        if (counted_.insert(record_key(hash, r->params, r->seed)).second) ++spent_;
-      }
+      if (!opt_.origin.empty() && r->origin == opt_.origin && counted_.insert(key).second) ++spent_;
     } else {
       todo.push_back(i);
     }
@@ -84,7 +83,9 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
       std::size_t i = todo[t];
       {
         std::lock_guard<std::mutex> g(counted_mu_);
-        counted_.insert(record_key(hash, reqs[i].params, reqs[i].seed));
+        const std::string key = record_key(hash, reqs[i].params, reqs[i].seed);
+        counted_.insert(key);
+        hit_keys_.insert(key);  // made here: met again later, it is not a database hit
       }
       try {
         auto t0 = std::chrono::steady_clock::now();

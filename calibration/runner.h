@@ -36,6 +36,8 @@ class Runner {
   /// running evaluations have finished and been recorded).
   std::vector<std::optional<RunOutcome>> run(const std::vector<EvalRequest>& reqs, int iteration = 0);
   long new_evaluations() const { return new_.load(); }  // runs made by this process
+  /// Distinct runs found in the database that this process did not make (each counted once,
+  /// however often it is met again).
   long cache_hits() const { return hits_.load(); }
   /// Budget spent: the runs made here, plus the runs of the same calibration (same origin) that an
   /// earlier, stopped process made and this one met again as database hits, each counted once.
@@ -55,6 +57,7 @@ class Runner {
   std::atomic<long> new_{0}, hits_{0}, spent_{0};
   // Keys already counted in spent_ (so a run met again later is not counted twice).
   std::set<std::string> counted_;
+  std::set<std::string> hit_keys_;  // keys counted in hits_ or made here, under counted_mu_
   std::mutex counted_mu_;
   // Progress lines (verbose): finished runs and their wall time, under print_mu_.
   void print_progress(const EvalRecord& rec, long earlier);

@@ -264,6 +264,27 @@ TEST(Runner, ConcurrentJobsAndCacheHitsAreFree) {
 
 // A long calibration says after each run how far it is and how long the rest of its budget
 // would take at most.
+// "N from the database" counts distinct runs found there: a run met in two batches is one hit,
+// and a run this process made is none, however often it is asked for again.
+TEST(Runner, CacheHitsCountDistinctRunsNotMadeHere) {
+  fs::path d = temp_dir("runner-hits");
+  SyntheticRigEvaluator ev(SyntheticConfig::parse(""));
+  RunDatabase db(d / "runs.h5");
+  const EvalRequest a{{{"mu_s", 0.3}, {"mu_r", 0.3}}, 1}, b{{{"mu_s", 0.6}, {"mu_r", 0.3}}, 1};
+  {
+    Runner first(ev, db, RunnerOptions{1, 1, -1, "first", false});
+    first.run({a});
+  }
+  Runner r(ev, db, RunnerOptions{1, 1, -1, "second", false});
+  r.run({a, b});
+  r.run({a, b});
+  r.run({b, a, a});
+  EXPECT_EQ(r.new_evaluations(), 1);  // b
+  EXPECT_EQ(r.cache_hits(), 1);       // a, made by the first runner
+  EXPECT_EQ(ev.calls(), 2);
+  fs::remove_all(d);
+}
+
 TEST(Runner, ProgressLinesCountRunsAgainstTheBudget) {
   FunctionEvaluator ev({"mu_s", "mu_r"}, "progress", [](const EvalRequest&) {
     EvalResult r;
