@@ -541,6 +541,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   r.simulated_se = a.pred_sigma;
   r.runs = c.used;
   r.history = c.history;
+  r.base_material = ev.base_material();
   r.new_evaluations = c.runner.new_evaluations();
   r.cache_hits = c.runner.cache_hits();
   for (auto& u : r.runs)
@@ -578,7 +579,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   j["cache_hits"] = r.cache_hits;
   j["failed_evaluations"] = r.failed_runs;
   j["method"] = o.method == "nlopt" ? "nlopt:" + o.global + "+" + o.local : "surrogate";
-  j["experiment"] = m.experiment;
+  j["experiment"] = o.experiment.empty() ? m.experiment_path.generic_string() : o.experiment;
   j["experiment_hash"] = ev.experiment_hash();
   j["free"] = box.names;
   json bj;

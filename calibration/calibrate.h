@@ -34,6 +34,7 @@ struct CalibrationOptions {
   double identifiable_fraction = 0.10;
   double valley_ratio = 10.0;
   bool verbose = false;
+  std::string experiment;    // the experiment file the runs use, for the outputs (empty: the measured file's)
 };
 
 /// Default bounds: mu_s, mu_r [0.05, 1.2]; restitution [0.05, 0.95]; wall_friction [0.05, 1.2].
@@ -69,6 +70,7 @@ struct CalibrationResult {
   long new_evaluations = 0, cache_hits = 0, failed_runs = 0;
   double wall_seconds = 0;
   bool truth_in_region = false;
+  std::map<std::string, double> base_material;  // the experiment's (Evaluator::base_material)
   nlohmann::json json;                     // calibration.json
 };
 
@@ -79,7 +81,9 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
 void write_calibration_outputs(const CalibrationResult& r, const MeasuredAngles& m, const CalibrationOptions& o,
                                const std::filesystem::path& dir, bool plots = true);
 
-/// The material file the hold run reads (Table 2 values, the calibrated set, the intervals).
+/// The material file the hold run reads: the calibrated set, everything else the experiment's own
+/// material (CalibrationResult::base_material; Table 2 where the evaluator gives none, said in
+/// the file), and the intervals.
 std::string material_toml(const CalibrationResult& r, const MeasuredAngles& m, const CalibrationOptions& o);
 
 /// Runs scripts/plot_calibration.py with the arguments; a warning on stderr if it cannot.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <sstream>
 
 #include "calibration/calibrate.h"
@@ -34,19 +35,34 @@ void run_plot_script(const std::vector<std::string>& args) {
 }
 
 std::string material_toml(const CalibrationResult& r, const MeasuredAngles& m, const CalibrationOptions& o) {
-  // Table 2 of the paper (and shared/spec/calibration-rig.md) for what the calibration does not set.
-  std::map<std::string, double> p = {{"mu_s", 0.5}, {"mu_r", 0.0}, {"restitution", 0.3}, {"wall_friction", 0.3}};
+  // What the calibration does not set comes from the experiment it calibrated (its base material);
+  // only where the evaluator does not know it, from Table 2 of the paper (shared/spec/calibration-rig.md).
+  const bool from_experiment = !r.base_material.empty();
+  std::map<std::string, double> p = r.base_material;
+  if (!from_experiment)
+    p = {{"youngs_modulus", 1e7}, {"poisson_ratio", 0.3}, {"density", 4800.0}, {"restitution", 0.3},
+         {"mu_s", 0.5},           {"mu_r", 0.0},          {"wall_friction", 0.3}};
   for (auto& [k, v] : o.fixed) p[k] = v;
   for (std::size_t j = 0; j < r.box.size(); ++j) p[r.box.names[j]] = r.recovered[j];
+  // The wall's rolling friction: the experiment's own number, or the (calibrated) particle mu_r
+  // where the experiment says the particle's applies at the walls too.
+  const auto wall_rolling = p.find("wall_rolling_friction");
+  const double wall_mu_r = wall_rolling != p.end() ? wall_rolling->second : p.at("mu_r");
   std::ostringstream os;
   os << "# Material calibrated by cargoslip " << cs::version() << " (" << r.json.value("method", "") << ") against "
-     << (m.source.empty() ? std::string("(measured)") : m.source.string()) << "\n"
-     << "# experiment = " << m.experiment << " (hash " << r.json.value("experiment_hash", "") << ")\n"
-     << "# Young's modulus, Poisson's ratio and density: Table 2 of the paper (not calibrated).\n\n";
-  os << "[material.particle]\nyoungs_modulus = 1e7\npoisson_ratio = 0.3\ndensity = 4800.0\n"
-     << "restitution = " << num(p["restitution"]) << "\nfriction = " << num(p["mu_s"])
-     << "\nrolling_friction = " << num(p["mu_r"]) << "\n\n";
-  os << "[material.wall]\nfriction = " << num(p["wall_friction"]) << "\nrolling_friction = " << num(p["mu_r"])
+     << (m.source.empty() ? std::string("(measured)") : m.source.generic_string()) << "\n"
+     << "# experiment = " << r.json.value("experiment", m.experiment) << " (hash "
+     << r.json.value("experiment_hash", "") << ")\n";
+  std::string calibrated;
+  for (std::size_t j = 0; j < r.box.size(); ++j) calibrated += (j ? ", " : "") + r.box.names[j];
+  os << "# Calibrated: " << calibrated << "; everything else "
+     << (from_experiment ? "as the experiment has it" : "Table 2 of the paper (the evaluator gave no material)")
+     << (o.fixed.empty() ? "" : ", but the calibration's fixed values") << ".\n\n";
+  os << "[material.particle]\nyoungs_modulus = " << num(p.at("youngs_modulus"))
+     << "\npoisson_ratio = " << num(p.at("poisson_ratio")) << "\ndensity = " << num(p.at("density"))
+     << "\nrestitution = " << num(p.at("restitution")) << "\nfriction = " << num(p.at("mu_s"))
+     << "\nrolling_friction = " << num(p.at("mu_r")) << "\n\n";
+  os << "[material.wall]\nfriction = " << num(p.at("wall_friction")) << "\nrolling_friction = " << num(wall_mu_r)
      << "\n\n";
   os << "[calibration]\nmethod = \"" << r.json.value("method", "") << "\"\nevaluations = " << r.runs.size()
      << "\nfree = [";

@@ -185,6 +185,7 @@ class Distributed::Dispatch : public Evaluator {
   }
   std::string experiment_hash() const override { return d_.ev_.experiment_hash(); }
   std::vector<std::string> parameter_names() const override { return d_.ev_.parameter_names(); }
+  std::map<std::string, double> base_material() const override { return d_.ev_.base_material(); }
 
  private:
   Distributed& d_;

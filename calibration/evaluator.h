@@ -51,6 +51,12 @@ class Evaluator {
   /// starting with the run's parameters and seed; 0: none (the default). Evaluators whose runs
   /// report no progress ignore it.
   virtual void set_progress(double /*every_s*/) {}
+  /// The material the experiment runs with before a request's parameters are applied. The
+  /// material file a calibration hands to the hold run takes from it everything the calibration
+  /// does not set: "youngs_modulus" [Pa], "poisson_ratio", "density" [kg/m^3], "restitution",
+  /// "mu_s", "mu_r", "wall_friction", and "wall_rolling_friction" unless the particle's mu_r
+  /// applies at the walls too. Empty where the evaluator does not know it.
+  virtual std::map<std::string, double> base_material() const { return {}; }
 };
 
 using EvaluatorFactory =

@@ -88,11 +88,22 @@ RegionReport analyse_region(const Box& box, const std::vector<double>& est, cons
       std::snprintf(buf, sizeof buf, "%s%+.2f %s", j ? " " : "", d[j], box.names[j].c_str());
       dir += buf;
     }
+    // Why it fires: the region's shape (axis ratio), or a parameter the targets leave undetermined
+    // (then the region may be wide in every direction, and its longest axis is still the one to show).
+    std::string unid;
+    for (std::size_t j = 0; j < n; ++j)
+      if (!r.identifiable[j]) unid += (unid.empty() ? "" : ", ") + box.names[j];
+    char why[256];
+    if (r.axis_ratio >= ratio)
+      std::snprintf(why, sizeof why, "a long valley (axis ratio %.1f >= %.0f)", r.axis_ratio, ratio);
+    else
+      std::snprintf(why, sizeof why, "not elongated (axis ratio %.1f < %.0f) but too wide to identify %s",
+                    r.axis_ratio, ratio, unid.c_str());
     char msg[512];
     std::snprintf(msg, sizeof msg,
-                  "valley: the 95%% region is a long valley (axis ratio %.1f, threshold %.0f) along (%s), %.3g long "
-                  "inside the bounds: the targets constrain that combination poorly",
-                  r.axis_ratio, ratio, dir.c_str(), v.extent);
+                  "valley: the 95%% region is %s; its longest axis runs along (%s), %.3g long inside the bounds: "
+                  "the targets constrain that combination poorly",
+                  why, dir.c_str(), v.extent);
     r.warnings.push_back(msg);
   }
   return r;

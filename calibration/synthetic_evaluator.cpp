@@ -62,12 +62,18 @@ std::string SyntheticRigEvaluator::experiment_hash() const { return content_hash
 
 static double g(double x, double k) { return 1.0 - std::exp(-x / k); }
 
+std::map<std::string, double> SyntheticRigEvaluator::base_material() const {
+  return {{"youngs_modulus", 1e7}, {"poisson_ratio", 0.3}, {"density", 4800.0}, {"restitution", 0.3},
+          {"mu_s", 0.5},           {"mu_r", 0.5},          {"wall_friction", 0.3}};
+}
+
 std::map<std::string, double> SyntheticRigEvaluator::mean(const std::map<std::string, double>& p) const {
-  auto get = [&](const char* n, double d) {
+  const auto base = base_material();
+  auto get = [&](const char* n) {
     auto it = p.find(n);
-    return it == p.end() ? d : it->second;
+    return it == p.end() ? base.at(n) : it->second;
   };
-  double ms = get("mu_s", 0.5), mr = get("mu_r", 0.5), e = get("restitution", 0.3), wf = get("wall_friction", 0.3);
+  double ms = get("mu_s"), mr = get("mu_r"), e = get("restitution"), wf = get("wall_friction");
   if (cfg_.degenerate) ms = mr = 0.5 * (ms + mr);  // only the sum matters
   std::map<std::string, double> v;
   v["alpha1"] = 18 + 34 * g(ms, 0.45) + 5 * g(mr, 0.5) + 4 * (wf - 0.3);

@@ -31,6 +31,9 @@ class SyntheticRigEvaluator : public Evaluator {
   std::vector<std::string> parameter_names() const override {
     return {"mu_s", "mu_r", "restitution", "wall_friction"};
   }
+  /// The model's values where a request sets none (mu_s, mu_r 0.5; restitution, wall friction
+  /// 0.3) and Table 2's modulus, Poisson's ratio and density; mu_r applies at the walls too.
+  std::map<std::string, double> base_material() const override;
   /// The noise-free model (the mean over infinitely many seeds), for tests.
   std::map<std::string, double> mean(const std::map<std::string, double>& params) const;
   const SyntheticConfig& config() const { return cfg_; }

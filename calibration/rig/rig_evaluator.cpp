@@ -83,6 +83,7 @@ class RigEvaluator final : public Evaluator {
   std::vector<std::string> parameter_names() const override {
     return {"mu_s", "mu_r", "restitution", "wall_friction"};
   }
+  std::map<std::string, double> base_material() const override { return base_material_of(experiment_); }
 
  private:
   experiment::Experiment experiment_;
@@ -100,6 +101,18 @@ class RigEvaluator final : public Evaluator {
 };
 
 }  // namespace
+
+std::map<std::string, double> base_material_of(const experiment::Experiment& e) {
+  std::map<std::string, double> m = {{"youngs_modulus", e.particle_material.youngs_modulus},
+                                     {"poisson_ratio", e.particle_material.poisson_ratio},
+                                     {"density", e.particle.density},
+                                     {"restitution", e.particle_material.restitution},
+                                     {"mu_s", e.particle_material.friction},
+                                     {"mu_r", e.particle_material.rolling_friction},
+                                     {"wall_friction", e.wall_material.friction}};
+  if (!e.wall_rolling_from_particle) m["wall_rolling_friction"] = e.wall_material.rolling_friction;
+  return m;
+}
 
 experiment::RigOverrides overrides_from_request(const EvalRequest& req) {
   experiment::RigOverrides o;

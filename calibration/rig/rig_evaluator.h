@@ -2,6 +2,7 @@
 // narrow interface (calibration/evaluator.h): parameters + seed in, the four angles and the
 // extra targets out. install_rig_evaluator() registers it in rig_evaluator_factory().
 #pragma once
+#include <map>
 #include <memory>
 #include <string>
 
@@ -17,6 +18,9 @@ experiment::RigOverrides overrides_from_request(const EvalRequest& req);
 /// A rig outcome as the calibration sees it: the four angles, the settled-heap angles, the
 /// middle-chamber mass and the discharge time; "not measurable" quantities with their reasons.
 EvalResult eval_result_from_outcome(const experiment::RigOutcome& out);
+
+/// The experiment's material as Evaluator::base_material() gives it (shared by every engine).
+std::map<std::string, double> base_material_of(const experiment::Experiment& e);
 
 /// An evaluator running experiment_path's rig in-process with `threads` OpenMP threads.
 std::unique_ptr<Evaluator> make_rig_evaluator(const std::string& experiment_path, int threads);

@@ -74,6 +74,7 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
     cs::require(o->budget >= 1, "budget", o->budget, "must be >= 1");
     cs::require(o->threads >= 1, "threads", o->threads, "must be >= 1");
     std::string exp = o->experiment.empty() ? m.experiment_path.string() : o->experiment;
+    c.experiment = exp;
     cs::require(o->engine == "cargoslip" || o->engine == "liggghts", "--engine", o->engine, "known: cargoslip, liggghts");
     auto ev = o->engine == "liggghts" ? cs::liggghts::make_liggghts_evaluator(exp, o->np) : make_evaluator(exp, o->threads);
     o->rig.apply(*ev, o->db);

@@ -40,6 +40,7 @@ class LiggghtsRigEvaluator : public calib::Evaluator {
   }
   std::string experiment_hash() const override { return hash_; }
   std::vector<std::string> parameter_names() const override { return {"mu_s", "mu_r", "restitution", "wall_friction"}; }
+  std::map<std::string, double> base_material() const override { return calib::base_material_of(experiment_); }
 
  private:
   experiment::Experiment experiment_;

@@ -193,6 +193,27 @@ TEST(Identifiability, ValleyFiresOnDegenerateProblemOnly) {
   }
 }
 
+// The valley warning says why it fires: an elongated region, or a round one too wide to identify
+// a parameter (it used to call both "a long valley", quoting an axis ratio below the threshold).
+TEST(Identifiability, ValleyWarningSaysWhyItFires) {
+  Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
+  auto warning = [&](const Eigen::Matrix2d& cov) {
+    RegionReport r = analyse_region(box, {0.6, 0.6}, cov, 0.10, 10.0);
+    EXPECT_TRUE(r.valley);
+    return r.warnings.empty() ? std::string() : r.warnings.back();
+  };
+  Eigen::Matrix2d round_wide;
+  round_wide << 0.04, 0, 0, 0.04;
+  const std::string w1 = warning(round_wide);
+  EXPECT_NE(w1.find("not elongated (axis ratio 1.0 < 10) but too wide to identify mu_s, mu_r"), std::string::npos) << w1;
+  Eigen::Matrix2d narrow_valley;  // sd 0.2 along (1, -1)/sqrt 2, 0.005 across
+  const Eigen::Vector2d u(std::sqrt(0.5), -std::sqrt(0.5)), v(std::sqrt(0.5), std::sqrt(0.5));
+  narrow_valley = 0.04 * u * u.transpose() + 2.5e-5 * v * v.transpose();
+  const std::string w2 = warning(narrow_valley);
+  EXPECT_NE(w2.find("a long valley (axis ratio 40.0 >= 10)"), std::string::npos) << w2;
+  EXPECT_NE(w2.find("(+0.71 mu_s -0.71 mu_r)"), std::string::npos) << w2;
+}
+
 TEST(Identifiability, RoundingFollowsTheInterval) {
   EXPECT_EQ(supported_decimals(0.04), 2);
   EXPECT_EQ(supported_decimals(0.3), 1);
