@@ -141,12 +141,15 @@ struct Calibrator {
     InverseSolution sol;
     RegionReport region;
     std::vector<double> pred, pred_sigma;
+    std::map<std::string, long> fit_origins;  // successful runs the surrogate was fitted to, per origin
     bool ok = false;
   };
   Analysis analyse(const std::vector<double>& center, double h, int iteration) {
     Analysis a;
     auto recs = usable_records(iteration);
     const std::size_t n = box.size();
+    for (auto& r : recs)
+      if (r.result.status == EvalResult::Status::ok) a.fit_origins[r.origin]++;
     for (std::size_t k = 0; k < obj.quantities.size(); ++k) {
       std::vector<std::vector<double>> X;
       std::vector<double> y, w;
@@ -542,6 +545,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   r.runs = c.used;
   r.history = c.history;
   r.base_material = ev.base_material();
+  r.fit_origins = a.fit_origins;
   r.new_evaluations = c.runner.new_evaluations();
   r.cache_hits = c.runner.cache_hits();
   for (auto& u : r.runs)
@@ -575,6 +579,18 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   else
     j["valley"] = nullptr;
   j["evaluations"] = static_cast<long>(r.runs.size());
+  // The surrogate is fitted to every compatible run in the database, the grid's and other
+  // calibrations' included: the DEM runs behind the answer are these, not only the evaluations.
+  {
+    long total = 0, own = 0;
+    json other = json::object();
+    for (auto& [org, count] : r.fit_origins) {
+      total += count;
+      if (org == origin) own += count;
+      else other[org.empty() ? "(none)" : org] = count;
+    }
+    j["runs_in_fit"] = {{"total", total}, {"this_calibration", own}, {"other_origins", other}};
+  }
   j["new_evaluations"] = r.new_evaluations;
   j["cache_hits"] = r.cache_hits;
   j["failed_evaluations"] = r.failed_runs;

@@ -71,6 +71,7 @@ struct CalibrationResult {
   double wall_seconds = 0;
   bool truth_in_region = false;
   std::map<std::string, double> base_material;  // the experiment's (Evaluator::base_material)
+  std::map<std::string, long> fit_origins;      // successful runs in the final surrogate fit, per origin
   nlohmann::json json;                     // calibration.json
 };
 

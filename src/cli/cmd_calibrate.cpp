@@ -98,6 +98,18 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
     std::fprintf(stderr, "calibration (%s): %zu evaluations (%ld new, %ld from the database), %.1f s\n",
                  r.json["method"].get<std::string>().c_str(), r.runs.size(), r.new_evaluations, r.cache_hits,
                  r.wall_seconds);
+    {
+      const auto& f = r.json["runs_in_fit"];
+      if (f["other_origins"].empty())
+        std::fprintf(stderr, "  the surrogate is fitted to %ld runs, all of this calibration\n", f["total"].get<long>());
+      else {
+        std::string others;
+        for (auto& [org, count] : f["other_origins"].items())
+          others += (others.empty() ? "" : ", ") + std::to_string(count.get<long>()) + " " + org;
+        std::fprintf(stderr, "  the surrogate is fitted to %ld runs: %ld of this calibration, %s\n",
+                     f["total"].get<long>(), f["this_calibration"].get<long>(), others.c_str());
+      }
+    }
     for (std::size_t j = 0; j < r.box.size(); ++j) {
       const auto& n = r.box.names[j];
       std::fprintf(stderr, "  %-14s recovered %-8s 95%% [%s, %s]  %s", n.c_str(),

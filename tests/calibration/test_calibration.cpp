@@ -195,6 +195,27 @@ TEST(Identifiability, ValleyFiresOnDegenerateProblemOnly) {
 
 // The valley warning says why it fires: an elongated region, or a round one too wide to identify
 // a parameter (it used to call both "a long valley", quoting an axis ratio below the threshold).
+// The surrogate is fitted to every compatible run in the database: the answer says how many runs
+// it rests on and whose they are, so a calibration after a grid does not pass off the grid's runs
+// as free (its "evaluations" count only the runs it asked for).
+TEST(Calibrate, RunsInTheFitAreCountedWithTheirOrigins) {
+  FunctionEvaluator ev({"mu_s", "mu_r"}, "wellposed", [](const EvalRequest& r) { return analytic(r, false); });
+  auto v = analytic({{{"mu_s", 0.5}, {"mu_r", 0.4}}, 1}, false).values;
+  RunDatabase db;
+  GridOptions g;
+  g.values = {0.2, 0.5, 0.8};
+  g.seed = 7;  // seeds the calibration never uses: no request of it is a grid run
+  run_grid(ev, db, g, nullptr);
+  CalibrationOptions o;
+  o.budget = 14;
+  auto r = calibrate(measured_from(v, 0.05, {}), ev, db, o);
+  const auto& f = r.json["runs_in_fit"];
+  EXPECT_EQ(f["other_origins"]["grid"], 9) << f.dump();
+  EXPECT_EQ(f["total"].get<long>(), f["this_calibration"].get<long>() + 9);
+  EXPECT_EQ(f["this_calibration"].get<long>(), r.json["evaluations"].get<long>());
+  EXPECT_EQ(f["total"].get<long>(), static_cast<long>(db.size()));
+}
+
 TEST(Identifiability, ValleyWarningSaysWhyItFires) {
   Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
   auto warning = [&](const Eigen::Matrix2d& cov) {
