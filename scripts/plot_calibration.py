@@ -2,6 +2,8 @@
 """cargoslip: calibration pictures from the CSV/JSON the C++ writes.
   plot_calibration.py grid GRID.csv OUTDIR      -> grid_heatmaps.png (Figure 10 analogue)
   plot_calibration.py calibration DIR           -> convergence.png, fitted_vs_measured.png, region.png
+  plot_calibration.py regions OUT.png DIR...    -> the 95% regions of several calibrations on one plot
+                                                   (e.g. angles only against angles + extra targets)
 """
 import csv, json, math, os, sys
 
@@ -108,10 +110,49 @@ def calibration(d):
         fig.savefig(os.path.join(d, "region.png"), dpi=110)
 
 
+def regions(out, dirs):
+    """The 95% regions of several calibrations of the same free pair, with their recovered sets,
+    the union of their runs and the truth: does a calibration with more targets narrow the region?"""
+    fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    colours = ["b", "r", "g", "m", "c"]
+    free, truth, bounds, seen = None, None, None, set()
+    for k, d in enumerate(dirs):
+        j = json.load(open(os.path.join(d, "calibration.json")))
+        if free is None:
+            free, bounds = j["free"][:2], j["bounds"]
+        elif j["free"][:2] != free:
+            sys.exit("regions: %s calibrates %s, not %s" % (d, j["free"], free))
+        truth = truth or j.get("truth")
+        for r in read_csv(os.path.join(d, "evaluations.csv")):
+            seen.add((fnum(r[free[0]]), fnum(r[free[1]])))
+        c = colours[k % len(colours)]
+        rr = read_csv(os.path.join(d, "region.csv"))
+        w = [j["interval95"][n][1] - j["interval95"][n][0] for n in free]
+        label = "%s: %s (%d runs), 95%% widths %s %.2f, %s %.2f" % (
+            os.path.basename(os.path.normpath(d)), "+".join(j["targets"]) if len(j["targets"]) <= 4 else
+            "%d targets" % len(j["targets"]), j["evaluations"], free[0], w[0], free[1], w[1])
+        ax.plot([fnum(r[free[0]]) for r in rr], [fnum(r[free[1]]) for r in rr], c + "-", label=label)
+        rec = j["recovered_unrounded"]
+        ax.plot(rec[free[0]], rec[free[1]], c + "+", ms=12)
+    ax.scatter([p[0] for p in seen], [p[1] for p in seen], s=10, c="gray", label="runs", zorder=0)
+    if truth and free[0] in truth and free[1] in truth:
+        ax.plot(truth[free[0]], truth[free[1]], "k*", ms=12, label="truth")
+    ax.set_xlim(bounds[free[0]])
+    ax.set_ylim(bounds[free[1]])
+    ax.set_xlabel(free[0])
+    ax.set_ylabel(free[1])
+    ax.legend(fontsize=7, loc="lower left")
+    ax.set_title("95% confidence regions (+: recovered)")
+    fig.tight_layout()
+    fig.savefig(out, dpi=110)
+
+
 if __name__ == "__main__":
     if len(sys.argv) >= 4 and sys.argv[1] == "grid":
         grid(sys.argv[2], sys.argv[3])
     elif len(sys.argv) >= 3 and sys.argv[1] == "calibration":
         calibration(sys.argv[2])
+    elif len(sys.argv) >= 4 and sys.argv[1] == "regions":
+        regions(sys.argv[2], sys.argv[3:])
     else:
         sys.exit(__doc__)

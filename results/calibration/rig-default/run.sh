@@ -19,5 +19,8 @@ common=(--experiment experiments/rig.toml --seed 101 --jobs "${JOBS:-1}" --threa
         --db "${DB:-results/calibration/rig-default.h5}")
 "$BIN" calibrate experiments/measured/rig-default.toml "${common[@]}" --targets alpha1,alpha2,beta1,beta2 \
   --budget "${BUDGET:-30}" --out results/calibration/rig-default/result-angles || exit
-exec "$BIN" calibrate experiments/measured/rig-default.toml "${common[@]}" \
-  --budget "${BUDGET_EXTRAS:-15}" --out results/calibration/rig-default/result-angles+extras
+"$BIN" calibrate experiments/measured/rig-default.toml "${common[@]}" \
+  --budget "${BUDGET_EXTRAS:-15}" --out results/calibration/rig-default/result-angles+extras || exit
+# 3. Both 95% regions on one plot: do the extra targets narrow it?
+exec /usr/bin/python3 scripts/plot_calibration.py regions results/calibration/rig-default/regions.png \
+  results/calibration/rig-default/result-angles results/calibration/rig-default/result-angles+extras
