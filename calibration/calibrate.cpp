@@ -305,6 +305,67 @@ struct Calibrator {
     refresh_scatter(iteration);
   }
 
+  // DEM runs at the recovered set x with `count` seeds the search did not use there (the first
+  // free ones from o.seed up, the verification runs of an earlier attempt of this calibration not
+  // counting as used, so that a resumed one asks for the same runs and finds them). Recorded under
+  // kVerifyIteration, which no search iteration reaches: a replayed search never sees them.
+  static constexpr int kVerifyIteration = std::numeric_limits<int>::max();
+  Verification verify(const std::vector<double>& x, int count) {
+    Verification v;
+    v.params = make_params(box, x, o.fixed);
+    std::set<std::uint64_t> taken;
+    for (auto& r : db.records(ev.experiment_hash()))
+      if (r.params == v.params && !(r.origin == origin && r.iteration == kVerifyIteration)) taken.insert(r.seed);
+    for (std::uint64_t s = o.seed; static_cast<int>(v.seeds.size()) < count; ++s)
+      if (!taken.count(s)) v.seeds.push_back(s);
+    std::vector<EvalRequest> reqs;
+    for (auto s : v.seeds) reqs.push_back({v.params, s});
+    auto out = runner.run(reqs, kVerifyIteration);
+    std::vector<EvalRecord> recs;
+    for (auto& ro : out) {
+      if (!ro) continue;  // (the budget holds them: cannot happen)
+      note(*ro);
+      if (ro->record.result.status == EvalResult::Status::ok) recs.push_back(ro->record);
+      else v.failed++;
+    }
+    v.all_within_scatter = v.all_consistent = !obj.quantities.empty();
+    for (std::size_t k = 0; k < obj.quantities.size(); ++k) {
+      VerifiedQuantity q;
+      q.quantity = obj.quantities[k];
+      q.target = obj.targets[k].value;
+      q.target_uncertainty = obj.targets[k].uncertainty;
+      q.replicate_scatter = obj.scatter.of(q.quantity);
+      std::vector<double> xs;
+      for (auto& r : recs) {
+        auto it = r.result.values.find(q.quantity);
+        if (it != r.result.values.end() && !r.result.not_measurable.count(q.quantity)) xs.push_back(it->second);
+      }
+      q.runs = static_cast<int>(xs.size());
+      if (q.runs > 0) {
+        double s = 0;
+        for (double y : xs) s += y;
+        q.mean = s / q.runs;
+        if (q.runs > 1) {
+          double s2 = 0;
+          for (double y : xs) s2 += (y - q.mean) * (y - q.mean);
+          q.sd = std::sqrt(s2 / (q.runs - 1));
+        }
+        q.deviation = q.mean - q.target;
+        q.within_scatter = std::abs(q.deviation) <= q.replicate_scatter;
+        const double sigma = std::sqrt(q.target_uncertainty * q.target_uncertainty +
+                                       q.replicate_scatter * q.replicate_scatter / q.runs);
+        if (sigma > 0) {
+          q.z = q.deviation / sigma;
+          q.consistent = std::abs(q.z) <= 1.96;
+        }
+      }
+      v.all_within_scatter = v.all_within_scatter && q.within_scatter;
+      v.all_consistent = v.all_consistent && q.consistent;
+      v.quantities.push_back(q);
+    }
+    return v;
+  }
+
   Analysis run_surrogate() {
     const std::size_t n = box.size();
     auto design = initial_design();
@@ -527,9 +588,20 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
     id << obj.quantities[k] << obj.targets[k].value << obj.targets[k].uncertainty;
   std::string origin = "calibrate:" + content_hash(id.str());
 
-  Calibrator c(m, ev, db, o, box, obj, origin);
+  // The verification runs come out of the budget: the search has what they leave.
+  require(o.verify >= 0, "verify", o.verify, "must be >= 0");
+  require(o.budget > o.verify, "budget", o.budget,
+          "must exceed --verify = " + std::to_string(o.verify) + " (the verification runs come out of the budget)");
+  CalibrationOptions search = o;
+  search.budget = o.budget - o.verify;
+  Calibrator c(m, ev, db, search, box, obj, origin);
   auto a = o.method == "nlopt" ? c.run_nlopt() : c.run_surrogate();
   if (a.sol.p.empty()) throw std::runtime_error("calibration: too few successful runs to fit a surrogate");
+  std::optional<Verification> verification;
+  if (o.verify > 0) {
+    c.runner.set_budget(o.budget);
+    verification = c.verify(a.sol.p, o.verify);
+  }
 
   CalibrationResult r;
   r.box = box;
@@ -546,6 +618,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   r.history = c.history;
   r.base_material = ev.base_material();
   r.fit_origins = a.fit_origins;
+  r.verification = verification;
   r.new_evaluations = c.runner.new_evaluations();
   r.cache_hits = c.runner.cache_hits();
   for (auto& u : r.runs)
@@ -631,6 +704,21 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
                    {"simulated_uncertainty", k < r.simulated_se.size() ? r.simulated_se[k] : NAN},
                    {"replicate_scatter", r.objective.scatter.of(r.objective.quantities[k])}});
   j["fit"] = fit;
+  if (r.verification) {
+    const Verification& v = *r.verification;
+    json qs = json::array();
+    auto finite_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+    for (auto& q : v.quantities)
+      qs.push_back({{"quantity", q.quantity}, {"target", q.target}, {"target_uncertainty", q.target_uncertainty},
+                    {"runs", q.runs}, {"mean", finite_or_null(q.mean)}, {"sd", finite_or_null(q.sd)},
+                    {"replicate_scatter", q.replicate_scatter}, {"deviation", finite_or_null(q.deviation)},
+                    {"within_scatter", q.within_scatter}, {"z", finite_or_null(q.z)}, {"consistent", q.consistent}});
+    j["verification"] = {{"params", v.params},   {"seeds", v.seeds},
+                         {"failed", v.failed},   {"quantities", qs},
+                         {"all_within_scatter", v.all_within_scatter}, {"all_consistent", v.all_consistent}};
+  } else {
+    j["verification"] = nullptr;
+  }
   j["warnings"] = r.region.warnings;
   if (m.truth) {
     std::vector<double> q;

@@ -8,7 +8,10 @@
 //     then comes from the surrogate fitted to the same runs.
 // The budget counts new DEM evaluations (runs found in the database are free).
 #pragma once
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "calibration/identifiability.h"
@@ -35,6 +38,31 @@ struct CalibrationOptions {
   double valley_ratio = 10.0;
   bool verbose = false;
   std::string experiment;    // the experiment file the runs use, for the outputs (empty: the measured file's)
+  int verify = 0;            // DEM runs at the recovered set after the search (fresh seeds), out of the budget
+};
+
+/// The DEM check of a calibration's answer: runs at the recovered set with seeds the search did
+/// not use there, their mean and scatter per target against the measured value.
+struct VerifiedQuantity {
+  std::string quantity;
+  double target = 0, target_uncertainty = 0;
+  int runs = 0;                  // runs in which it was measurable
+  double mean = NAN, sd = NAN;   // over those runs (sd: NAN below 2)
+  double replicate_scatter = 0;  // the pooled replicate sd of one run (the objective's)
+  double deviation = NAN;        // mean - target
+  bool within_scatter = false;   // |deviation| <= replicate_scatter
+  // deviation / sqrt(target_uncertainty^2 + replicate_scatter^2 / runs): the deviation in units of
+  // its own uncertainty (the target's and that of a mean of `runs` runs); consistent: |z| <= 1.96
+  double z = NAN;
+  bool consistent = false;
+};
+struct Verification {
+  std::map<std::string, double> params;
+  std::vector<std::uint64_t> seeds;
+  int failed = 0;
+  std::vector<VerifiedQuantity> quantities;
+  bool all_within_scatter = false;
+  bool all_consistent = false;
 };
 
 /// Default bounds: mu_s, mu_r [0.05, 1.2]; restitution [0.05, 0.95]; wall_friction [0.05, 1.2].
@@ -72,6 +100,7 @@ struct CalibrationResult {
   bool truth_in_region = false;
   std::map<std::string, double> base_material;  // the experiment's (Evaluator::base_material)
   std::map<std::string, long> fit_origins;      // successful runs in the final surrogate fit, per origin
+  std::optional<Verification> verification;     // with CalibrationOptions::verify > 0
   nlohmann::json json;                     // calibration.json
 };
 

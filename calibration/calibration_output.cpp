@@ -122,11 +122,20 @@ void write_calibration_outputs(const CalibrationResult& r, const MeasuredAngles&
   }
   {
     std::ostringstream os;
-    os << "quantity,measured,measured_uncertainty,simulated,simulated_uncertainty,replicate_scatter\n";
-    for (auto& f : r.json["fit"])
-      os << f["quantity"].get<std::string>() << "," << num(f["measured"].get<double>()) << ","
-         << num(f["measured_uncertainty"].get<double>()) << "," << num(f["simulated"].get<double>()) << ","
-         << num(f["simulated_uncertainty"].get<double>()) << "," << num(f["replicate_scatter"].get<double>()) << "\n";
+    // simulated: the surrogate at the recovered set; verified_*: the verification runs there (if any)
+    os << "quantity,measured,measured_uncertainty,simulated,simulated_uncertainty,replicate_scatter,verified_mean,"
+          "verified_sd,verified_runs\n";
+    for (auto& f : r.json["fit"]) {
+      const std::string q = f["quantity"].get<std::string>();
+      const VerifiedQuantity* v = nullptr;
+      if (r.verification)
+        for (auto& x : r.verification->quantities)
+          if (x.quantity == q) v = &x;
+      os << q << "," << num(f["measured"].get<double>()) << "," << num(f["measured_uncertainty"].get<double>()) << ","
+         << num(f["simulated"].get<double>()) << "," << num(f["simulated_uncertainty"].get<double>()) << ","
+         << num(f["replicate_scatter"].get<double>()) << "," << (v ? num(v->mean) : "nan") << ","
+         << (v ? num(v->sd) : "nan") << "," << (v ? v->runs : 0) << "\n";
+    }
     write_file_atomic(dir / "fit.csv", os.str());
   }
   if (r.box.size() >= 2 && r.covariance.allFinite()) {  // the 95% ellipse of the first two parameters

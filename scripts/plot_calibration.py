@@ -80,6 +80,11 @@ def calibration(d):
                 fmt="ko", label="measured")
     ax.errorbar(x + 0.1, [fnum(r["simulated"]) for r in fit], [fnum(r["simulated_uncertainty"]) for r in fit],
                 fmt="rs", label="simulated at the recovered set (surrogate)")
+    ver = [fnum(r.get("verified_mean")) for r in fit]
+    if any(not math.isnan(v) for v in ver):  # the verification runs (bars: one run's replicate sd)
+        runs = max(int(fnum(r.get("verified_runs")) or 0) for r in fit)
+        ax.errorbar(x + 0.3, ver, [fnum(r["replicate_scatter"]) for r in fit], fmt="gD",
+                    label="run at the recovered set: mean of %d verification runs" % runs)
     ax.set_xticks(x)
     ax.set_xticklabels([r["quantity"] for r in fit], rotation=20)
     ax.legend()

@@ -17,7 +17,7 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
     std::string measured, experiment, method = "surrogate", global = "directl", local = "bobyqa";
     std::string free = "mu_s,mu_r", bounds, fixed, targets, db = "runs.h5", out = "calibration-out";
     long budget = 40;
-    int replicates = 0, jobs = 1, threads = 1, np = 1;
+    int replicates = 0, jobs = 1, threads = 1, np = 1, verify = 2;
     std::string engine = "cargoslip";
     std::uint64_t seed = 1;
     bool json = false;
@@ -29,6 +29,10 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
   sub->add_option("--budget", o->budget,
                   "DEM evaluations this calibration may make, those of a stopped earlier attempt at it included "
                   "(runs of other calibrations or the grid found in the database are free)");
+  sub->add_option("--verify", o->verify,
+                  "DEM runs at the recovered set after the search, with seeds it did not use there: their angles "
+                  "against the targets (calibration.json's verification); they come out of the budget (0: none)")
+      ->capture_default_str();
   sub->add_option("--method", o->method, "surrogate (default) or nlopt");
   sub->add_option("--global", o->global, "NLopt global stage: directl (default), crs2, isres, none");
   sub->add_option("--local", o->local, "NLopt local stage: bobyqa (default), cobyla, neldermead, none");
@@ -75,6 +79,7 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
     cs::require(o->threads >= 1, "threads", o->threads, "must be >= 1");
     std::string exp = o->experiment.empty() ? m.experiment_path.string() : o->experiment;
     c.experiment = exp;
+    c.verify = o->verify;
     cs::require(o->engine == "cargoslip" || o->engine == "liggghts", "--engine", o->engine, "known: cargoslip, liggghts");
     auto ev = o->engine == "liggghts" ? cs::liggghts::make_liggghts_evaluator(exp, o->np) : make_evaluator(exp, o->threads);
     o->rig.apply(*ev, o->db);
@@ -118,6 +123,19 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
                    r.region.identifiable[j] ? "identifiable" : "NOT identifiable");
       if (m.truth && m.truth->params.count(n)) std::fprintf(stderr, "  (known: %g)", m.truth->params.at(n));
       std::fprintf(stderr, "\n");
+    }
+    if (r.verification) {
+      const auto& v = *r.verification;
+      std::string seeds;
+      for (auto s : v.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
+      std::fprintf(stderr, "  verification: %zu runs at the recovered set (seeds %s%s); z = deviation / "
+                   "sqrt(target uncertainty^2 + replicate sd^2 / runs):\n", v.seeds.size(), seeds.c_str(),
+                   v.failed ? (", " + std::to_string(v.failed) + " failed").c_str() : "");
+      for (auto& q : v.quantities)
+        std::fprintf(stderr, "    %-18s run mean %9.4g (%d)  target %9.4g  deviation %+9.3g  z %+5.1f  %s  (%s one run's sd %.3g)\n",
+                     q.quantity.c_str(), q.mean, q.runs, q.target, q.deviation, q.z,
+                     q.consistent ? "consistent" : "INCONSISTENT", q.within_scatter ? "within" : "outside",
+                     q.replicate_scatter);
     }
     for (auto& w : r.region.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     std::fprintf(stderr, "outputs in %s\n", o->out.c_str());

@@ -216,6 +216,48 @@ TEST(Calibrate, RunsInTheFitAreCountedWithTheirOrigins) {
   EXPECT_EQ(f["total"].get<long>(), static_cast<long>(db.size()));
 }
 
+// --verify N: after the search, N runs at the recovered set with seeds the search did not use
+// there, inside the budget; a rerun finds the same runs (no new one); too small a budget is an error.
+TEST(Calibrate, VerificationRunsAtTheRecoveredSetInsideTheBudget) {
+  SyntheticRigEvaluator ev(SyntheticConfig::parse("noise=0.3"));
+  const auto truth = std::map<std::string, double>{{"mu_s", 0.6}, {"mu_r", 0.4}};
+  auto v = ev.mean(truth);
+  RunDatabase db;
+  CalibrationOptions o;
+  o.budget = 24;
+  o.verify = 3;
+  o.seed = 11;
+  auto r = calibrate(measured_from(v, 0.3, truth), ev, db, o);
+  ASSERT_TRUE(r.verification);
+  const Verification& ver = *r.verification;
+  EXPECT_LE(r.new_evaluations, 24);
+  ASSERT_EQ(ver.seeds.size(), 3u);
+  for (std::size_t j = 0; j < r.box.size(); ++j) EXPECT_EQ(ver.params.at(r.box.names[j]), r.recovered[j]);
+  long at_point = 0;  // the verification runs are in the database, at the recovered set, seeds distinct
+  std::set<std::uint64_t> seeds;
+  for (auto& rec : db.records(ev.experiment_hash()))
+    if (rec.params == ver.params) ++at_point, seeds.insert(rec.seed);
+  EXPECT_EQ(seeds.size(), static_cast<std::size_t>(at_point));
+  for (auto s : ver.seeds) EXPECT_TRUE(seeds.count(s));
+  EXPECT_EQ(r.json["evaluations"].get<long>(), r.json["runs_in_fit"]["this_calibration"].get<long>() + 3);
+  ASSERT_EQ(ver.quantities.size(), 4u);
+  for (auto& q : ver.quantities) {
+    EXPECT_EQ(q.runs, 3);
+    // the model at the recovered set is close to the truth's: the runs' mean is within its noise
+    EXPECT_NEAR(q.mean, v.at(q.quantity), 4 * 0.3 / std::sqrt(3.0) + 1.0) << q.quantity;
+    EXPECT_NEAR(q.deviation, q.mean - q.target, 1e-12);
+    EXPECT_EQ(q.consistent, std::abs(q.z) <= 1.96);
+  }
+  EXPECT_FALSE(r.json["verification"].is_null());
+  // a rerun: the same search and the same verification runs, all from the database
+  auto again = calibrate(measured_from(v, 0.3, truth), ev, db, o);
+  EXPECT_EQ(again.new_evaluations, 0);
+  EXPECT_EQ(again.verification->seeds, ver.seeds);
+  EXPECT_EQ(again.verification->quantities[0].mean, ver.quantities[0].mean);
+  o.budget = 3;
+  EXPECT_THROW(calibrate(measured_from(v, 0.3, truth), ev, db, o), cs::InputError);
+}
+
 TEST(Identifiability, ValleyWarningSaysWhyItFires) {
   Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
   auto warning = [&](const Eigen::Matrix2d& cov) {
