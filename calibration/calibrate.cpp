@@ -590,10 +590,10 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
 
   // The verification runs come out of the budget: the search has what they leave.
   require(o.verify >= 0, "verify", o.verify, "must be >= 0");
-  require(o.budget > o.verify, "budget", o.budget,
+  require(o.budget < 0 || o.budget > o.verify, "budget", o.budget,
           "must exceed --verify = " + std::to_string(o.verify) + " (the verification runs come out of the budget)");
   CalibrationOptions search = o;
-  search.budget = o.budget - o.verify;
+  if (o.budget >= 0) search.budget = o.budget - o.verify;  // (negative: unlimited)
   Calibrator c(m, ev, db, search, box, obj, origin);
   auto a = o.method == "nlopt" ? c.run_nlopt() : c.run_surrogate();
   if (a.sol.p.empty()) throw std::runtime_error("calibration: too few successful runs to fit a surrogate");
