@@ -5,6 +5,7 @@
 
 #include "common/error.h"
 #include "common/files.h"
+#include "experiment/toml_reader.h"
 #include "liggghts/rig_liggghts.h"
 #include "liggghts/tools.h"
 
@@ -18,7 +19,10 @@ class LiggghtsRigEvaluator : public calib::Evaluator {
  public:
   LiggghtsRigEvaluator(const std::string& path, int np)
       : experiment_(experiment::read_experiment(path)),
-        hash_(calib::content_hash(read_file(path, "experiment file") + "\n#engine=liggghts")),
+        // Our engine's hash (the experiment's content, not its comments or layout) marked with the
+        // engine: the two engines' runs of one experiment never mix in a run database.
+        hash_(calib::content_hash(experiment::canonical_toml(read_file(path, "experiment file"), path) +
+                                  "\n#engine=liggghts")),
         np_(np) {
     (void)find_tools();  // say now, not at the first run, when a tool is missing
   }

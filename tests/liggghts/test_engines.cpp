@@ -20,6 +20,8 @@
 #include "calibration/run_database.h"
 #include "common/files.h"
 #include "experiment/rig_run.h"
+#include "calibration/rig/rig_evaluator.h"
+#include "liggghts/evaluator.h"
 #include "liggghts/rig_liggghts.h"
 #include "liggghts/tools.h"
 
@@ -159,5 +161,19 @@ TEST(Engines, MissingLiggghtsOrMpirunNamesTheDebianPackage) {
                       (dir / "e3").string()),
             2);
   EXPECT_NE(read_file(dir / "e3").find("Debian package liggghts"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// The LIGGGHTS evaluator's experiment hash, like ours, names the experiment's content (a comment
+// edit keeps the database's runs of it), and is not ours (the two engines' runs never mix).
+TEST(Engines, LiggghtsHashIgnoresCommentsAndDiffersFromOurs) {
+  if (!have_liggghts()) GTEST_SKIP() << "liggghts/mpirun not installed";
+  const fs::path rig = fs::path(CARGOSLIP_SOURCE_DIR) / "experiments/rig-test.toml";
+  auto dir = scratch("hash");
+  const fs::path edited = dir / "edited.toml";
+  write_file_atomic(edited, "# a comment the hash must not see\n\n" + read_file(rig));
+  const std::string h = liggghts::make_liggghts_evaluator(rig.string(), 1)->experiment_hash();
+  EXPECT_EQ(liggghts::make_liggghts_evaluator(edited.string(), 1)->experiment_hash(), h);
+  EXPECT_NE(calib::make_rig_evaluator(rig.string(), 1)->experiment_hash(), h);
   fs::remove_all(dir);
 }
