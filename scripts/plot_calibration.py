@@ -73,23 +73,36 @@ def calibration(d):
     fig.tight_layout()
     fig.savefig(os.path.join(d, "convergence.png"), dpi=110)
 
+    # One panel per target (angles in deg, the extras in their own units: one shared axis would
+    # flatten the angles next to a mass in kg).
     fit = read_csv(os.path.join(d, "fit.csv"))
-    fig, ax = plt.subplots(figsize=(max(5, 1.2 * len(fit)), 4))
-    x = np.arange(len(fit))
-    ax.errorbar(x - 0.1, [fnum(r["measured"]) for r in fit], [fnum(r["measured_uncertainty"]) for r in fit],
-                fmt="ko", label="measured")
-    ax.errorbar(x + 0.1, [fnum(r["simulated"]) for r in fit], [fnum(r["simulated_uncertainty"]) for r in fit],
-                fmt="rs", label="simulated at the recovered set (surrogate)")
     ver = [fnum(r.get("verified_mean")) for r in fit]
-    if any(not math.isnan(v) for v in ver):  # the verification runs (bars: one run's replicate sd)
-        runs = max(int(fnum(r.get("verified_runs")) or 0) for r in fit)
-        ax.errorbar(x + 0.3, ver, [fnum(r["replicate_scatter"]) for r in fit], fmt="gD",
-                    label="run at the recovered set: mean of %d verification runs" % runs)
-    ax.set_xticks(x)
-    ax.set_xticklabels([r["quantity"] for r in fit], rotation=20)
-    ax.legend()
-    ax.set_title("fitted vs measured")
-    fig.tight_layout()
+    have_ver = any(not math.isnan(v) for v in ver)
+    runs = max([int(fnum(r.get("verified_runs")) or 0) for r in fit] + [0]) if have_ver else 0
+    n = len(fit)
+    cols = min(4, n)
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(2.6 * cols + 0.6, 2.8 * rows + 0.6), squeeze=False)
+    for k, r in enumerate(fit):
+        ax = axes[k // cols][k % cols]
+        ax.errorbar([0], [fnum(r["measured"])], [fnum(r["measured_uncertainty"])], fmt="ko", label="measured")
+        ax.errorbar([1], [fnum(r["simulated"])], [fnum(r["simulated_uncertainty"])], fmt="rs",
+                    label="surrogate at the recovered set")
+        if have_ver:  # bars: one run's replicate sd
+            ax.errorbar([2], [ver[k]], [fnum(r["replicate_scatter"])], fmt="gD",
+                        label="mean of %d runs at the recovered set" % runs)
+        ax.set_xlim(-0.6, 2.6 if have_ver else 1.6)
+        ax.set_xticks([])
+        q = r["quantity"]
+        unit = "deg" if q in ("alpha1", "alpha2", "beta1", "beta2") or q.endswith("_deg") else \
+            "kg" if q.endswith("_kg") else "s" if q.endswith("_s") else ""
+        ax.set_title(q + (" [%s]" % unit if unit else ""), fontsize=9)
+    for k in range(n, rows * cols):
+        axes[k // cols][k % cols].axis("off")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8)
+    fig.suptitle("fitted vs measured (bars: measured uncertainty; surrogate se; one run's replicate sd)", fontsize=9)
+    fig.tight_layout(rect=(0, 0.07, 1, 0.95))
     fig.savefig(os.path.join(d, "fitted_vs_measured.png"), dpi=110)
 
     reg = os.path.join(d, "region.csv")
