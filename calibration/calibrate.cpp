@@ -548,6 +548,12 @@ std::map<std::string, std::pair<double, double>> parse_bounds(const std::string&
   return b;
 }
 
+void check_verify_budget(long budget, int verify) {
+  require(verify >= 0, "verify", verify, "must be >= 0");
+  require(budget < 0 || budget > verify, "budget", budget,
+          "must exceed --verify = " + std::to_string(verify) + " (the verification runs come out of the budget)");
+}
+
 CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase& db, const CalibrationOptions& o) {
   auto t0 = std::chrono::steady_clock::now();
   auto names = ev.parameter_names();
@@ -589,9 +595,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   std::string origin = "calibrate:" + content_hash(id.str());
 
   // The verification runs come out of the budget: the search has what they leave.
-  require(o.verify >= 0, "verify", o.verify, "must be >= 0");
-  require(o.budget < 0 || o.budget > o.verify, "budget", o.budget,
-          "must exceed --verify = " + std::to_string(o.verify) + " (the verification runs come out of the budget)");
+  check_verify_budget(o.budget, o.verify);
   CalibrationOptions search = o;
   if (o.budget >= 0) search.budget = o.budget - o.verify;  // (negative: unlimited)
   Calibrator c(m, ev, db, search, box, obj, origin);

@@ -106,6 +106,9 @@ struct CalibrationResult {
 
 CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase& db, const CalibrationOptions& o);
 
+/// InputError unless verify >= 0 and the budget (negative: unlimited) leaves the search a run.
+void check_verify_budget(long budget, int verify);
+
 /// calibration.json, evaluations.csv, convergence.csv, fit.csv, region.csv, material.toml
 /// (+ PNGs via scripts/plot_calibration.py when python/matplotlib are there).
 void write_calibration_outputs(const CalibrationResult& r, const MeasuredAngles& m, const CalibrationOptions& o,

@@ -76,6 +76,7 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
     c.threads = o->threads;
     c.verbose = !o->json;
     cs::require(o->budget >= 1, "budget", o->budget, "must be >= 1");
+    check_verify_budget(o->budget, o->verify);  // (before the database, or its lock, is made)
     cs::require(o->threads >= 1, "threads", o->threads, "must be >= 1");
     std::string exp = o->experiment.empty() ? m.experiment_path.string() : o->experiment;
     c.experiment = exp;

@@ -2,7 +2,9 @@
 // (issue 2, acceptance 11).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -44,4 +46,28 @@ TEST(CliErrors, HelpListsTheSubcommands) {
   const CmdResult r = run("--help");
   EXPECT_EQ(r.status, 0);
   for (const char* s : {"bench", "demo"}) EXPECT_NE(r.out.find(s), std::string::npos) << s;
+}
+
+// calibrate --verify: a negative count, or a budget it would leave the search nothing of, is an
+// error naming the value, before any file (database, its lock, the output folder) is made.
+TEST(CliErrors, CalibrateVerifyCountAndBudget) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cs_cli_verify_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string files = " --db " + (dir / "runs.h5").string() + " --out " + (dir / "out").string();
+  const std::string measured = std::string(CARGOSLIP_SOURCE_DIR) + "/experiments/measured/synthetic-demo.toml";
+  struct Case {
+    const char* args;
+    const char* expect;
+  } cases[] = {{" --verify -1", "verify = -1: must be >= 0"},
+               {" --budget 2", "budget = 2: must exceed --verify = 2"},
+               {" --budget 5 --verify 5", "budget = 5: must exceed --verify = 5"}};
+  for (const auto& c : cases) {
+    const CmdResult r = run("calibrate " + measured + " --experiment synthetic" + c.args + files);
+    EXPECT_EQ(r.status, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
+  }
+  EXPECT_TRUE(fs::is_empty(dir));
+  fs::remove_all(dir);
 }
