@@ -38,10 +38,10 @@ std::string material_toml(const CalibrationResult& r, const MeasuredAngles& m, c
   // What the calibration does not set comes from the experiment it calibrated (its base material);
   // only where the evaluator does not know it, from Table 2 of the paper (shared/spec/calibration-rig.md).
   const bool from_experiment = !r.base_material.empty();
-  std::map<std::string, double> p = r.base_material;
-  if (!from_experiment)
-    p = {{"youngs_modulus", 1e7}, {"poisson_ratio", 0.3}, {"density", 4800.0}, {"restitution", 0.3},
-         {"mu_s", 0.5},           {"mu_r", 0.0},          {"wall_friction", 0.3}};
+  std::map<std::string, double> p = {{"youngs_modulus", 1e7}, {"poisson_ratio", 0.3}, {"density", 4800.0},
+                                     {"restitution", 0.3},    {"mu_s", 0.5},          {"mu_r", 0.0},
+                                     {"wall_friction", 0.3}};
+  for (auto& [k, v] : r.base_material) p[k] = v;
   for (auto& [k, v] : o.fixed) p[k] = v;
   for (std::size_t j = 0; j < r.box.size(); ++j) p[r.box.names[j]] = r.recovered[j];
   // The wall's rolling friction: the experiment's own number, or the (calibrated) particle mu_r
