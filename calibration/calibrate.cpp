@@ -328,6 +328,7 @@ struct Calibrator {
       if (ro->record.result.status == EvalResult::Status::ok) recs.push_back(ro->record);
       else v.failed++;
     }
+    const Scatter own = pooled_scatter(recs, obj.quantities);  // the verification runs' own sd (one point)
     v.all_within_scatter = v.all_consistent = !obj.quantities.empty();
     for (std::size_t k = 0; k < obj.quantities.size(); ++k) {
       VerifiedQuantity q;
@@ -345,11 +346,7 @@ struct Calibrator {
         double s = 0;
         for (double y : xs) s += y;
         q.mean = s / q.runs;
-        if (q.runs > 1) {
-          double s2 = 0;
-          for (double y : xs) s2 += (y - q.mean) * (y - q.mean);
-          q.sd = std::sqrt(s2 / (q.runs - 1));
-        }
+        if (own.dof_of(q.quantity) > 0) q.sd = own.of(q.quantity);
         q.deviation = q.mean - q.target;
         q.within_scatter = std::abs(q.deviation) <= q.replicate_scatter;
         const double sigma = std::sqrt(q.target_uncertainty * q.target_uncertainty +

@@ -243,6 +243,7 @@ TEST(Calibrate, VerificationRunsAtTheRecoveredSetInsideTheBudget) {
   ASSERT_EQ(ver.quantities.size(), 4u);
   for (auto& q : ver.quantities) {
     EXPECT_EQ(q.runs, 3);
+    EXPECT_GT(q.sd, 0) << q.quantity;  // three noisy runs: a finite, positive sd
     // the model at the recovered set is close to the truth's: the runs' mean is within its noise
     EXPECT_NEAR(q.mean, v.at(q.quantity), 4 * 0.3 / std::sqrt(3.0) + 1.0) << q.quantity;
     EXPECT_NEAR(q.deviation, q.mean - q.target, 1e-12);
