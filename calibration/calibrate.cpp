@@ -116,10 +116,13 @@ struct Calibrator {
     return res;
   }
 
+  // The runs a fit at this iteration may use, in canonical order: with K runs at a time the
+  // database holds them in the order they finished, and a fit must not depend on that.
   std::vector<EvalRecord> usable_records(int iteration) const {
     std::vector<EvalRecord> out;
     for (auto& r : db.records(ev.experiment_hash()))
       if (compatible(r) && (r.origin != origin || r.iteration < iteration)) out.push_back(r);
+    sort_canonically(out);
     return out;
   }
 
@@ -310,8 +313,13 @@ struct Calibrator {
   // counting as used, so that a resumed one asks for the same runs and finds them). Recorded under
   // kVerifyIteration, which no search iteration reaches: a replayed search never sees them.
   static constexpr int kVerifyIteration = std::numeric_limits<int>::max();
-  Verification verify(const std::vector<double>& x, int count) {
+  Verification verify(const std::vector<double>& x_recovered, int count) {
     Verification v;
+    // On the search's 0.005 lattice (far below any interval a DEM calibration supports): an
+    // optimum that moves in its last digits, as a refit's round-off moves it, still asks for
+    // the same runs.
+    std::vector<double> x = x_recovered;
+    for (std::size_t j = 0; j < x.size(); ++j) x[j] = snap(x[j], box.lo[j], box.hi[j]);
     v.params = make_params(box, x, o.fixed);
     std::set<std::uint64_t> taken;
     for (auto& r : db.records(ev.experiment_hash()))
@@ -329,13 +337,20 @@ struct Calibrator {
       else v.failed++;
     }
     const Scatter own = pooled_scatter(recs, obj.quantities);  // the verification runs' own sd (one point)
+    // The threshold of "within the replicate scatter": the search's replicate groups pooled with
+    // the verification runs, one more group at one point (a handful of degrees of freedom each
+    // is all a DEM campaign affords; pooling them all makes the sd the best estimate there is).
+    std::vector<EvalRecord> pooled = usable_records(kVerifyIteration);
+    pooled.insert(pooled.end(), recs.begin(), recs.end());
+    const Scatter all = pooled_scatter(pooled, obj.quantities);
     v.all_within_scatter = v.all_consistent = !obj.quantities.empty();
     for (std::size_t k = 0; k < obj.quantities.size(); ++k) {
       VerifiedQuantity q;
       q.quantity = obj.quantities[k];
       q.target = obj.targets[k].value;
       q.target_uncertainty = obj.targets[k].uncertainty;
-      q.replicate_scatter = obj.scatter.of(q.quantity);
+      q.replicate_scatter = all.dof_of(q.quantity) > 0 ? all.of(q.quantity) : obj.scatter.of(q.quantity);
+      q.replicate_scatter_dof = all.dof_of(q.quantity);
       std::vector<double> xs;
       for (auto& r : recs) {
         auto it = r.result.values.find(q.quantity);
@@ -349,11 +364,15 @@ struct Calibrator {
         if (own.dof_of(q.quantity) > 0) q.sd = own.of(q.quantity);
         q.deviation = q.mean - q.target;
         q.within_scatter = std::abs(q.deviation) <= q.replicate_scatter;
-        const double sigma = std::sqrt(q.target_uncertainty * q.target_uncertainty +
-                                       q.replicate_scatter * q.replicate_scatter / q.runs);
-        if (sigma > 0) {
-          q.z = q.deviation / sigma;
-          q.consistent = std::abs(q.z) <= 1.96;
+        const double s2n = q.replicate_scatter * q.replicate_scatter / q.runs;
+        const double var = q.target_uncertainty * q.target_uncertainty + s2n;
+        if (var > 0) {
+          q.z = q.deviation / std::sqrt(var);
+          // Welch-Satterthwaite: only the scatter's part of the variance is estimated
+          q.effective_dof = s2n > 0 && q.replicate_scatter_dof > 0 ? var * var / (s2n * s2n / q.replicate_scatter_dof)
+                                                                   : INFINITY;
+          q.z_critical = student_t_975(q.effective_dof);
+          q.consistent = std::abs(q.z) <= q.z_critical;
         }
       }
       v.all_within_scatter = v.all_within_scatter && q.within_scatter;
@@ -703,7 +722,8 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
                    {"measured_uncertainty", r.objective.targets[k].uncertainty},
                    {"simulated", k < r.simulated_at_best.size() ? r.simulated_at_best[k] : NAN},
                    {"simulated_uncertainty", k < r.simulated_se.size() ? r.simulated_se[k] : NAN},
-                   {"replicate_scatter", r.objective.scatter.of(r.objective.quantities[k])}});
+                   {"replicate_scatter", r.objective.scatter.of(r.objective.quantities[k])},
+                   {"replicate_scatter_dof", r.objective.scatter.dof_of(r.objective.quantities[k])}});
   j["fit"] = fit;
   if (r.verification) {
     const Verification& v = *r.verification;
@@ -712,7 +732,9 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
     for (auto& q : v.quantities)
       qs.push_back({{"quantity", q.quantity}, {"target", q.target}, {"target_uncertainty", q.target_uncertainty},
                     {"runs", q.runs}, {"mean", finite_or_null(q.mean)}, {"sd", finite_or_null(q.sd)},
-                    {"replicate_scatter", q.replicate_scatter}, {"deviation", finite_or_null(q.deviation)},
+                    {"replicate_scatter", q.replicate_scatter}, {"replicate_scatter_dof", q.replicate_scatter_dof},
+                    {"effective_dof", finite_or_null(q.effective_dof)}, {"z_critical", q.z_critical},
+                    {"deviation", finite_or_null(q.deviation)},
                     {"within_scatter", q.within_scatter}, {"z", finite_or_null(q.z)}, {"consistent", q.consistent}});
     j["verification"] = {{"params", v.params},   {"seeds", v.seeds},
                          {"failed", v.failed},   {"quantities", qs},

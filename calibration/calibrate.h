@@ -48,12 +48,20 @@ struct VerifiedQuantity {
   double target = 0, target_uncertainty = 0;
   int runs = 0;                  // runs in which it was measurable
   double mean = NAN, sd = NAN;   // over those runs (sd: NAN below 2)
-  double replicate_scatter = 0;  // the pooled replicate sd of one run (the objective's)
+  // The pooled replicate sd of one run: the search's replicate groups and the verification runs
+  // (one more group) pooled, with its degrees of freedom (sum over groups of runs - 1).
+  double replicate_scatter = 0;
+  int replicate_scatter_dof = 0;
   double deviation = NAN;        // mean - target
   bool within_scatter = false;   // |deviation| <= replicate_scatter
   // deviation / sqrt(target_uncertainty^2 + replicate_scatter^2 / runs): the deviation in units of
-  // its own uncertainty (the target's and that of a mean of `runs` runs); consistent: |z| <= 1.96
+  // its own uncertainty (the target's and that of a mean of `runs` runs). consistent: |z| <=
+  // z_critical, Student's t at 95% for the Welch-Satterthwaite dof of that uncertainty (the
+  // target's taken as known, the scatter's estimated with replicate_scatter_dof): 1.96 when the
+  // scatter is well known, 3.18 when it rests on 3 dof and dominates.
   double z = NAN;
+  double effective_dof = INFINITY;
+  double z_critical = 1.959963984540054;
   bool consistent = false;
 };
 struct Verification {

@@ -9,7 +9,9 @@
 
 namespace cs::calib {
 
-Scatter pooled_scatter(const std::vector<EvalRecord>& recs, const std::vector<std::string>& quantities) {
+Scatter pooled_scatter(const std::vector<EvalRecord>& given, const std::vector<std::string>& quantities) {
+  std::vector<EvalRecord> recs = given;  // (summed in an order that does not depend on the database's)
+  sort_canonically(recs);
   std::map<std::string, std::vector<const EvalRecord*>> groups;
   for (auto& r : recs)
     if (r.result.status == EvalResult::Status::ok) groups[record_key(r.experiment_hash, r.params, 0)].push_back(&r);
@@ -34,6 +36,26 @@ Scatter pooled_scatter(const std::vector<EvalRecord>& recs, const std::vector<st
     s.sd[q] = dof > 0 ? std::sqrt(ss / dof) : 0.0;
   }
   return s;
+}
+
+double student_t_975(double nu) {
+  constexpr double z = 1.959963984540054;
+  if (!(nu > 0)) return std::numeric_limits<double>::infinity();
+  if (std::isinf(nu)) return z;
+  static const double t[31] = {0,      12.7062, 4.3027, 3.1824, 2.7764, 2.5706, 2.4469, 2.3646,
+                               2.3060, 2.2622,  2.2281, 2.2010, 2.1788, 2.1604, 2.1448, 2.1314,
+                               2.1199, 2.1098,  2.1009, 2.0930, 2.0860, 2.0796, 2.0739, 2.0687,
+                               2.0639, 2.0595,  2.0555, 2.0518, 2.0484, 2.0452, 2.0423};
+  if (nu < 1) return t[1] / nu;  // (rising steeply below one dof; an upper bound is all that is needed)
+  if (nu <= 30) {
+    const int lo = static_cast<int>(std::floor(nu));
+    if (lo >= 30) return t[30];
+    const double a = (1 / nu - 1.0 / (lo + 1)) / (1.0 / lo - 1.0 / (lo + 1));  // linear in 1/nu
+    return a * t[lo] + (1 - a) * t[lo + 1];
+  }
+  const double z3 = z * z * z, z5 = z3 * z * z, z7 = z5 * z * z;
+  return z + (z3 + z) / (4 * nu) + (5 * z5 + 16 * z3 + 3 * z) / (96 * nu * nu) +
+         (3 * z7 + 19 * z5 + 17 * z3 - 15 * z) / (384 * nu * nu * nu);
 }
 
 PointSummary summarize(const std::vector<EvalRecord>& runs, const std::vector<std::string>& quantities) {

@@ -27,6 +27,11 @@ struct Scatter {
 };
 Scatter pooled_scatter(const std::vector<EvalRecord>& recs, const std::vector<std::string>& quantities);
 
+/// The two-sided 95% critical value of Student's t with nu degrees of freedom (nu may be
+/// fractional, as a Welch-Satterthwaite dof is; infinite: 1.96). From the table of t_0.975 for
+/// nu <= 30 (interpolated in 1/nu), the Cornish-Fisher expansion above; within 1e-3.
+double student_t_975(double nu);
+
 /// The runs at one parameter point, averaged.
 struct PointSummary {
   std::map<std::string, double> params;

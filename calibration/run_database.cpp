@@ -26,6 +26,20 @@ std::string record_key(const std::string& hash, const std::map<std::string, doub
   return k + "|" + std::to_string(seed);
 }
 
+void sort_canonically(std::vector<EvalRecord>& recs) {
+  std::vector<std::pair<std::string, std::size_t>> keys;
+  keys.reserve(recs.size());
+  for (std::size_t i = 0; i < recs.size(); ++i) {
+    const EvalRecord& r = recs[i];
+    keys.emplace_back(record_key(r.experiment_hash, r.params, r.seed) + "|" + r.origin + "|" + std::to_string(r.iteration), i);
+  }
+  std::stable_sort(keys.begin(), keys.end(), [](auto& a, auto& b) { return a.first < b.first; });
+  std::vector<EvalRecord> out;
+  out.reserve(recs.size());
+  for (auto& [k, i] : keys) out.push_back(std::move(recs[i]));
+  recs = std::move(out);
+}
+
 namespace {
 
 struct H5Silence {  // HDF5 prints error stacks by default; we report errors ourselves

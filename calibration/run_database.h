@@ -32,6 +32,11 @@ struct EvalRecord {
 /// The lookup key: hash | name=value (17 significant digits, sorted by name) | seed.
 std::string record_key(const std::string& hash, const std::map<std::string, double>& params, std::uint64_t seed);
 
+/// Sorts records into an order that depends on their content only (parameters, seed, origin,
+/// iteration), not on when they were appended: runs made K at a time land in the order they
+/// finish, which must not change a fit's bits.
+void sort_canonically(std::vector<EvalRecord>& recs);
+
 class RunDatabase {
  public:
   /// Opens (or starts) the database at path; an empty path keeps it in memory only.

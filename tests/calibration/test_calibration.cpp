@@ -76,6 +76,20 @@ TEST(Objective, WeightedResidualsAndNotMeasurableIsFailure) {
   EXPECT_TRUE(std::isinf(o.chi2(p)));
 }
 
+TEST(Objective, StudentTCriticalValues) {  // t_0.975 from the standard tables
+  EXPECT_NEAR(student_t_975(1), 12.706, 1e-3);
+  EXPECT_NEAR(student_t_975(3), 3.182, 1e-3);
+  EXPECT_NEAR(student_t_975(10), 2.228, 1e-3);
+  EXPECT_NEAR(student_t_975(30), 2.042, 1e-3);
+  EXPECT_NEAR(student_t_975(40), 2.021, 1e-3);
+  EXPECT_NEAR(student_t_975(60), 2.000, 1e-3);
+  EXPECT_NEAR(student_t_975(120), 1.980, 1e-3);
+  EXPECT_NEAR(student_t_975(INFINITY), 1.960, 1e-3);
+  EXPECT_GT(student_t_975(3.5), student_t_975(4));  // fractional dof: between the neighbours
+  EXPECT_LT(student_t_975(3.5), student_t_975(3));
+  EXPECT_TRUE(std::isinf(student_t_975(0)));
+}
+
 TEST(Objective, PooledScatterOfReplicates) {
   std::vector<EvalRecord> recs;
   // two points, two seeds each: deviations +-1 and +-2 -> pooled var = (2 + 8) / 2 = 5
@@ -232,7 +246,11 @@ TEST(Calibrate, VerificationRunsAtTheRecoveredSetInsideTheBudget) {
   const Verification& ver = *r.verification;
   EXPECT_LE(r.new_evaluations, 24);
   ASSERT_EQ(ver.seeds.size(), 3u);
-  for (std::size_t j = 0; j < r.box.size(); ++j) EXPECT_EQ(ver.params.at(r.box.names[j]), r.recovered[j]);
+  for (std::size_t j = 0; j < r.box.size(); ++j) {  // at the recovered set, on the 0.005 lattice
+    const double p = ver.params.at(r.box.names[j]);
+    EXPECT_NEAR(p, r.recovered[j], 0.0025 + 1e-12);
+    EXPECT_NEAR(p / 0.005, std::round(p / 0.005), 1e-6) << p;
+  }
   long at_point = 0;  // the verification runs are in the database, at the recovered set, seeds distinct
   std::set<std::uint64_t> seeds;
   for (auto& rec : db.records(ev.experiment_hash()))
@@ -241,13 +259,28 @@ TEST(Calibrate, VerificationRunsAtTheRecoveredSetInsideTheBudget) {
   for (auto s : ver.seeds) EXPECT_TRUE(seeds.count(s));
   EXPECT_EQ(r.json["evaluations"].get<long>(), r.json["runs_in_fit"]["this_calibration"].get<long>() + 3);
   ASSERT_EQ(ver.quantities.size(), 4u);
+  // "one run's sd" is pooled over every replicate group there is, the verification runs one more:
+  // here the database holds only this calibration, so it is the whole database's pooled scatter,
+  // with the verification's 2 degrees of freedom added to the search's (the 3 scatter seeds' 2)
+  const Scatter whole = pooled_scatter(db.records(ev.experiment_hash()), r.objective.quantities);
+  for (auto& q : ver.quantities) {
+    EXPECT_EQ(q.replicate_scatter, whole.of(q.quantity)) << q.quantity;
+    EXPECT_EQ(q.replicate_scatter_dof, whole.dof_of(q.quantity)) << q.quantity;
+    EXPECT_GE(q.replicate_scatter_dof, 4) << q.quantity;
+    EXPECT_EQ(r.json["verification"]["quantities"][0]["replicate_scatter_dof"].get<int>(),
+              ver.quantities[0].replicate_scatter_dof);
+  }
   for (auto& q : ver.quantities) {
     EXPECT_EQ(q.runs, 3);
     EXPECT_GT(q.sd, 0) << q.quantity;  // three noisy runs: a finite, positive sd
     // the model at the recovered set is close to the truth's: the runs' mean is within its noise
     EXPECT_NEAR(q.mean, v.at(q.quantity), 4 * 0.3 / std::sqrt(3.0) + 1.0) << q.quantity;
     EXPECT_NEAR(q.deviation, q.mean - q.target, 1e-12);
-    EXPECT_EQ(q.consistent, std::abs(q.z) <= 1.96);
+    EXPECT_EQ(q.consistent, std::abs(q.z) <= q.z_critical);
+    // Welch-Satterthwaite: between the scatter's dof (the scatter alone) and infinity
+    EXPECT_GE(q.effective_dof, q.replicate_scatter_dof - 1e-9) << q.quantity;
+    EXPECT_NEAR(q.z_critical, student_t_975(q.effective_dof), 1e-12);
+    EXPECT_GT(q.z_critical, 1.96);
   }
   EXPECT_FALSE(r.json["verification"].is_null());
   // a rerun: the same search and the same verification runs, all from the database
@@ -257,6 +290,34 @@ TEST(Calibrate, VerificationRunsAtTheRecoveredSetInsideTheBudget) {
   EXPECT_EQ(again.verification->quantities[0].mean, ver.quantities[0].mean);
   o.budget = 3;
   EXPECT_THROW(calibrate(measured_from(v, 0.3, truth), ev, db, o), cs::InputError);
+}
+
+// K runs at a time land in the database in the order they finish: a calibration replayed from the
+// same runs in another order gives the same bits (fits and scatter read the runs in canonical order).
+TEST(Calibrate, ReplayDoesNotDependOnTheDatabaseOrder) {
+  SyntheticRigEvaluator ev(SyntheticConfig::parse("noise=0.3"));
+  const auto truth = std::map<std::string, double>{{"mu_s", 0.5}, {"mu_r", 0.7}};
+  auto v = ev.mean(truth);
+  CalibrationOptions o;
+  o.budget = 22;
+  o.verify = 2;
+  o.seed = 5;
+  RunDatabase db;
+  auto first = calibrate(measured_from(v, 0.3, truth), ev, db, o);
+  auto recs = db.records(ev.experiment_hash());
+  ASSERT_GT(recs.size(), 10u);
+  RunDatabase reversed;
+  for (auto it = recs.rbegin(); it != recs.rend(); ++it) reversed.append(*it);
+  auto again = calibrate(measured_from(v, 0.3, truth), ev, reversed, o);
+  EXPECT_EQ(again.new_evaluations, 0);
+  ASSERT_EQ(again.recovered.size(), first.recovered.size());
+  for (std::size_t j = 0; j < first.recovered.size(); ++j) EXPECT_EQ(again.recovered[j], first.recovered[j]) << j;
+  for (std::size_t j = 0; j < first.region.half_width95.size(); ++j)
+    EXPECT_EQ(again.region.half_width95[j], first.region.half_width95[j]) << j;
+  ASSERT_TRUE(first.verification && again.verification);
+  EXPECT_EQ(again.verification->params, first.verification->params);
+  for (std::size_t k = 0; k < first.verification->quantities.size(); ++k)
+    EXPECT_EQ(again.verification->quantities[k].replicate_scatter, first.verification->quantities[k].replicate_scatter);
 }
 
 TEST(Identifiability, ValleyWarningSaysWhyItFires) {
