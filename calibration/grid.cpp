@@ -39,12 +39,20 @@ GridResult run_grid(Evaluator& ev, RunDatabase& db, const GridOptions& o, const 
   std::vector<EvalRequest> reqs;
   for (double a : o.values)
     for (double b : o.values) reqs.push_back({{{"mu_s", a}, {"mu_r", b}}, o.seed});
-  Runner runner(ev, db, RunnerOptions{o.jobs, o.threads, -1, "grid", o.verbose});
-  auto out = runner.run(reqs, 0);
   GridResult g;
-  for (auto& r : out) g.runs.push_back(*r);
-  g.new_evaluations = runner.new_evaluations();
-  g.cache_hits = runner.cache_hits();
+  if (o.run) {
+    Runner runner(ev, db, RunnerOptions{o.jobs, o.threads, -1, "grid", o.verbose});
+    auto out = runner.run(reqs, 0);
+    for (auto& r : out) g.runs.push_back(*r);
+    g.new_evaluations = runner.new_evaluations();
+    g.cache_hits = runner.cache_hits();
+  } else {
+    for (auto& q : reqs) {
+      if (auto r = db.find(ev.experiment_hash(), q.params, q.seed)) g.runs.push_back(RunOutcome{*r, true});
+      else g.missing.push_back(q);
+    }
+    g.cache_hits = static_cast<long>(g.runs.size());
+  }
   for (auto& r : g.runs) {
     bool bad = r.record.result.status != EvalResult::Status::ok;
     for (auto& q : {"alpha1", "alpha2", "beta1", "beta2"})
@@ -54,7 +62,14 @@ GridResult run_grid(Evaluator& ev, RunDatabase& db, const GridOptions& o, const 
   using nlohmann::json;
   json j;
   j["experiment_hash"] = ev.experiment_hash();
-  j["points"] = g.runs.size();
+  j["points"] = reqs.size();
+  j["points_run"] = g.runs.size();
+  j["complete"] = g.missing.empty();
+  {
+    json miss = json::array();
+    for (auto& q : g.missing) miss.push_back(q.params);
+    j["missing"] = miss;
+  }
   j["values"] = o.values;
   j["seed"] = o.seed;
   j["new_evaluations"] = g.new_evaluations;
@@ -82,8 +97,10 @@ GridResult run_grid(Evaluator& ev, RunDatabase& db, const GridOptions& o, const 
       b["simulated"] = sim;
       bool sc = true;
       for (auto& q : obj.quantities) sc &= obj.scatter.dof_of(q) > 0;
-      b["note"] = sc ? "one run per grid point; sigma includes the pooled replicate scatter"
-                     : "one run per grid point; no replicate scatter in the database, sigma = measured only";
+      b["note"] = std::string(sc ? "one run per grid point; sigma includes the pooled replicate scatter"
+                                 : "one run per grid point; no replicate scatter in the database, sigma = measured only") +
+                  (g.missing.empty() ? "" : "; INCOMPLETE: best of the " + std::to_string(g.runs.size()) + " of " +
+                                                std::to_string(reqs.size()) + " points run so far");
       if (measured->truth) {
         json t;
         for (auto& [k, v] : measured->truth->params) t[k] = v;
@@ -124,6 +141,12 @@ void write_grid_outputs(const GridResult& g, const std::filesystem::path& dir, b
       if (ch == ',' || ch == '\n') ch = ';';
     std::snprintf(b, sizeof b, ",%.4g,", rec.result.wall_seconds);
     os << b << msg << "\n";
+  }
+  for (auto& q : g.missing) {  // (blank in the heat maps)
+    std::snprintf(b, sizeof b, "%.6g,%.6g", q.params.at("mu_s"), q.params.at("mu_r"));
+    os << b << "," << q.seed << ",missing,0";
+    for (std::size_t k = 0; k < known_quantities().size(); ++k) os << ",";
+    os << ",,not yet run\n";
   }
   write_file_atomic(dir / "grid.csv", os.str());
   write_file_atomic(dir / "grid.json", g.json.dump(2) + "\n");

@@ -15,10 +15,14 @@ struct GridOptions {
   std::uint64_t seed = 1;
   int jobs = 1, threads = 1;
   bool verbose = false;
+  // false: run nothing, report what the database already holds (a grid that spans days, looked at
+  // on the way); the points not yet run are listed in GridResult::missing.
+  bool run = true;
 };
 
 struct GridResult {
-  std::vector<RunOutcome> runs;  // mu_s major, mu_r minor
+  std::vector<RunOutcome> runs;  // mu_s major, mu_r minor (the points the database holds, with run = false)
+  std::vector<EvalRequest> missing;  // with run = false: the points not yet in the database
   long new_evaluations = 0, cache_hits = 0, failed = 0;
   double wall_seconds = 0;
   nlohmann::json json;

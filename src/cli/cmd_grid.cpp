@@ -22,7 +22,7 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
     int jobs = 1, threads = 1, np = 1;
     std::string engine = "cargoslip";
     double uncertainty = 0.5;
-    bool json = false;
+    bool json = false, from_database = false;
     cs::cli::RigRunFlags rig;
   };
   auto o = std::make_shared<Opts>();
@@ -37,6 +37,9 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
   sub->add_option("--point", o->point, "instead of the grid: one point, e.g. mu_s=0.7,mu_r=0.6");
   sub->add_option("--write-measured", o->write_measured, "with --point: write a measured file of its values");
   sub->add_option("--uncertainty", o->uncertainty, "with --write-measured: uncertainty_deg of each angle");
+  sub->add_flag("--from-database", o->from_database,
+                 "run nothing: write the outputs from the runs the database already holds (a grid that spans "
+                 "days, looked at on the way); the points not yet run are 'missing' in grid.csv, blank in the heat maps");
   o->rig.add_to(sub);
   sub->add_flag("--json", o->json, "print the result as one JSON object on stdout");
   sub->add_option("--engine", o->engine, "cargoslip (default) or liggghts (each run: mpirun -np N liggghts)");
@@ -49,6 +52,7 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
     auto ev = o->engine == "liggghts" ? cs::liggghts::make_liggghts_evaluator(o->experiment, o->np)
                                       : make_evaluator(o->experiment, o->threads);
     o->rig.apply(*ev, o->db);
+    if (o->from_database) cs::require(std::filesystem::exists(o->db), "--db", o->db, "no such run database");
     RunDatabase db(o->db);
     // Under `mpirun -np K`: rank 0 runs the grid, ranks 1..K-1 run its evaluations.
     Distributed dist(*ev, db, MpiEnv::detect(), DistributedOptions{"grid", 60, 0.05, 120, !o->json});
@@ -107,6 +111,7 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
     g.jobs = o->jobs;
     g.threads = o->threads;
     g.verbose = !o->json;
+    g.run = !o->from_database;
     std::optional<MeasuredAngles> m;
     if (!o->measured.empty()) m = read_measured(o->measured);
     g.jobs = dist.jobs(g.jobs);
@@ -120,8 +125,12 @@ CS_REGISTER_COMMAND(70, ([](CLI::App& app) {
       std::cout << r.json.dump(2) << std::endl;
       return;
     }
-    std::fprintf(stderr, "grid: %zu points (%ld new runs, %ld from the database, %ld failed), %.1f s -> %s\n",
-                 r.runs.size(), r.new_evaluations, r.cache_hits, r.failed, r.wall_seconds, o->out.c_str());
+    if (o->from_database)
+      std::fprintf(stderr, "grid: %zu of %zu points in the database (%zu not yet run, none run now; %ld failed) -> %s\n",
+                   r.runs.size(), r.runs.size() + r.missing.size(), r.missing.size(), r.failed, o->out.c_str());
+    else
+      std::fprintf(stderr, "grid: %zu points (%ld new runs, %ld from the database, %ld failed), %.1f s -> %s\n",
+                   r.runs.size(), r.new_evaluations, r.cache_hits, r.failed, r.wall_seconds, o->out.c_str());
     if (!r.json["best_match"].is_null())
       std::fprintf(stderr, "best grid match: %s\n", r.json["best_match"].dump().c_str());
   });

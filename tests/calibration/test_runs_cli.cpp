@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <unistd.h>
 
@@ -94,5 +95,57 @@ TEST(GridCli, WriteMeasuredRefusesARunWithoutAllFourAngles) {
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("alpha1 is not measurable"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(file));
+  fs::remove_all(dir);
+}
+
+// `cargoslip grid --from-database` runs nothing and writes what the database holds: a grid
+// that spans days, looked at on the way. The points not yet run are "missing" in grid.csv and
+// listed in the JSON; the best match says it is over part of the grid; a missing database is
+// an error (exit 2) that creates nothing.
+TEST(GridCli, FromDatabaseRunsNothingAndListsTheMissingPoints) {
+  const fs::path dir = fs::temp_directory_path() / ("cs_grid_from_db_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string db = (dir / "db.h5").string();
+  const std::string measured = std::string(CARGOSLIP_SOURCE_DIR) + "/experiments/measured/synthetic-demo.toml";
+  // the first two points of a 3x3 grid, run as single points of it
+  for (const char* p : {"mu_s=0.2,mu_r=0.2", "mu_s=0.2,mu_r=0.5"}) {
+    const Output w = run_cli(std::string("grid synthetic --point ") + p + " --seed 1 --db '" + db +
+                             "' --write-measured '" + (dir / "m.toml").string() + "'");
+    ASSERT_EQ(w.status, 0) << w.out;
+  }
+  const std::string base = "grid synthetic --values 0.2,0.5,0.8 --seed 1 --db '" + db + "' --measured '" + measured + "'";
+  const Output r = run_cli(base + " --from-database --json --out '" + (dir / "part").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  EXPECT_EQ(j["points"].get<int>(), 9);
+  EXPECT_EQ(j["points_run"].get<int>(), 2);
+  EXPECT_EQ(j["new_evaluations"].get<int>(), 0);
+  EXPECT_FALSE(j["complete"].get<bool>());
+  EXPECT_EQ(j["missing"].size(), 7u);
+  EXPECT_NE(j["best_match"]["note"].get<std::string>().find("INCOMPLETE: best of the 2 of 9 points"), std::string::npos);
+  const double best_mu_s = j["best_match"]["mu_s"].get<double>();
+  EXPECT_EQ(best_mu_s, 0.2);  // (only mu_s = 0.2 has been run)
+  std::ifstream csv(dir / "part" / "grid.csv");
+  std::string line;
+  int rows = 0, missing = 0;
+  std::getline(csv, line);  // header
+  while (std::getline(csv, line)) {
+    ++rows;
+    if (line.find(",missing,") != std::string::npos) ++missing;
+  }
+  EXPECT_EQ(rows, 9);
+  EXPECT_EQ(missing, 7);
+  // the database is unchanged: still the two runs
+  const Output l = run_cli("runs '" + db + "' --json");
+  ASSERT_EQ(l.status, 0) << l.out;
+  EXPECT_EQ(nlohmann::json::parse(l.out.substr(l.out.find('{')))["runs"].size(), 2u);
+  // no database: exit 2, nothing made
+  const Output bad = run_cli("grid synthetic --from-database --db '" + (dir / "none.h5").string() + "' --out '" +
+                             (dir / "none-out").string() + "'");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("none.h5: no such run database"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(dir / "none.h5"));
+  EXPECT_FALSE(fs::exists(dir / "none-out"));
   fs::remove_all(dir);
 }
