@@ -313,7 +313,9 @@ struct Calibrator {
   // counting as used, so that a resumed one asks for the same runs and finds them). Recorded under
   // kVerifyIteration, which no search iteration reaches: a replayed search never sees them.
   static constexpr int kVerifyIteration = std::numeric_limits<int>::max();
-  Verification verify(const std::vector<double>& x_recovered, int count) {
+  // surf: the final analysis' response surfaces, one per quantity (their residual sd enters one
+  // run's sd as it does the objective's sigma).
+  Verification verify(const std::vector<double>& x_recovered, int count, const std::vector<ResponseSurface>& surf) {
     Verification v;
     // On the search's 0.005 lattice (far below any interval a DEM calibration supports): an
     // optimum that moves in its last digits, as a refit's round-off moves it, still asks for
@@ -351,6 +353,16 @@ struct Calibrator {
       q.target_uncertainty = obj.targets[k].uncertainty;
       q.replicate_scatter = all.dof_of(q.quantity) > 0 ? all.of(q.quantity) : obj.scatter.of(q.quantity);
       q.replicate_scatter_dof = all.dof_of(q.quantity);
+      q.run_sd = q.replicate_scatter;
+      q.run_sd_dof = q.replicate_scatter_dof;
+      if (k < surf.size()) {
+        q.surrogate_residual_sd = surf[k].rms();
+        q.surrogate_residual_dof = surf[k].residual_dof();
+        if (q.surrogate_residual_sd > q.run_sd) {  // as the objective's sigma: the larger
+          q.run_sd = q.surrogate_residual_sd;
+          q.run_sd_dof = q.surrogate_residual_dof;
+        }
+      }
       std::vector<double> xs;
       for (auto& r : recs) {
         auto it = r.result.values.find(q.quantity);
@@ -363,14 +375,13 @@ struct Calibrator {
         q.mean = s / q.runs;
         if (own.dof_of(q.quantity) > 0) q.sd = own.of(q.quantity);
         q.deviation = q.mean - q.target;
-        q.within_scatter = std::abs(q.deviation) <= q.replicate_scatter;
-        const double s2n = q.replicate_scatter * q.replicate_scatter / q.runs;
+        q.within_scatter = std::abs(q.deviation) <= q.run_sd;
+        const double s2n = q.run_sd * q.run_sd / q.runs;
         const double var = q.target_uncertainty * q.target_uncertainty + s2n;
         if (var > 0) {
           q.z = q.deviation / std::sqrt(var);
           // Welch-Satterthwaite: only the scatter's part of the variance is estimated
-          q.effective_dof = s2n > 0 && q.replicate_scatter_dof > 0 ? var * var / (s2n * s2n / q.replicate_scatter_dof)
-                                                                   : INFINITY;
+          q.effective_dof = s2n > 0 && q.run_sd_dof > 0 ? var * var / (s2n * s2n / q.run_sd_dof) : INFINITY;
           q.z_critical = student_t_975(q.effective_dof);
           q.consistent = std::abs(q.z) <= q.z_critical;
         }
@@ -620,7 +631,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   std::optional<Verification> verification;
   if (o.verify > 0) {
     c.runner.set_budget(o.budget);
-    verification = c.verify(a.sol.p, o.verify);
+    verification = c.verify(a.sol.p, o.verify, a.surf);
   }
 
   CalibrationResult r;
@@ -634,6 +645,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   r.region = analyse_region(box, r.recovered, a.sol.covariance, o.identifiable_fraction, o.valley_ratio);
   r.simulated_at_best = a.pred;
   r.simulated_se = a.pred_sigma;
+  for (auto& sf : a.surf) r.surrogate_residual_sd.push_back(sf.rms());
   r.runs = c.used;
   r.history = c.history;
   r.base_material = ev.base_material();
@@ -723,7 +735,8 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
                    {"simulated", k < r.simulated_at_best.size() ? r.simulated_at_best[k] : NAN},
                    {"simulated_uncertainty", k < r.simulated_se.size() ? r.simulated_se[k] : NAN},
                    {"replicate_scatter", r.objective.scatter.of(r.objective.quantities[k])},
-                   {"replicate_scatter_dof", r.objective.scatter.dof_of(r.objective.quantities[k])}});
+                   {"replicate_scatter_dof", r.objective.scatter.dof_of(r.objective.quantities[k])},
+                   {"surrogate_residual_sd", k < r.surrogate_residual_sd.size() ? json(r.surrogate_residual_sd[k]) : json(nullptr)}});
   j["fit"] = fit;
   if (r.verification) {
     const Verification& v = *r.verification;
@@ -733,6 +746,8 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
       qs.push_back({{"quantity", q.quantity}, {"target", q.target}, {"target_uncertainty", q.target_uncertainty},
                     {"runs", q.runs}, {"mean", finite_or_null(q.mean)}, {"sd", finite_or_null(q.sd)},
                     {"replicate_scatter", q.replicate_scatter}, {"replicate_scatter_dof", q.replicate_scatter_dof},
+                    {"surrogate_residual_sd", finite_or_null(q.surrogate_residual_sd)},
+                    {"surrogate_residual_dof", q.surrogate_residual_dof}, {"run_sd", q.run_sd}, {"run_sd_dof", q.run_sd_dof},
                     {"effective_dof", finite_or_null(q.effective_dof)}, {"z_critical", q.z_critical},
                     {"deviation", finite_or_null(q.deviation)},
                     {"within_scatter", q.within_scatter}, {"z", finite_or_null(q.z)}, {"consistent", q.consistent}});

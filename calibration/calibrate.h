@@ -52,13 +52,23 @@ struct VerifiedQuantity {
   // (one more group) pooled, with its degrees of freedom (sum over groups of runs - 1).
   double replicate_scatter = 0;
   int replicate_scatter_dof = 0;
+  // The final surrogate's weighted residual rms for this quantity and its dof: how far single runs
+  // fall from the fitted surface (replicate scatter plus any misfit, on many more dof than the
+  // replicates). Much above replicate_scatter: the replicates understate the scatter, or the
+  // surface misses; NAN where not known.
+  double surrogate_residual_sd = NAN;
+  double surrogate_residual_dof = 0;
+  // One run's sd as the objective takes it (the larger of the two above) and its dof: the
+  // scale of within_scatter and z.
+  double run_sd = 0;
+  double run_sd_dof = 0;
   double deviation = NAN;        // mean - target
-  bool within_scatter = false;   // |deviation| <= replicate_scatter
-  // deviation / sqrt(target_uncertainty^2 + replicate_scatter^2 / runs): the deviation in units of
-  // its own uncertainty (the target's and that of a mean of `runs` runs). consistent: |z| <=
-  // z_critical, Student's t at 95% for the Welch-Satterthwaite dof of that uncertainty (the
-  // target's taken as known, the scatter's estimated with replicate_scatter_dof): 1.96 when the
-  // scatter is well known, 3.18 when it rests on 3 dof and dominates.
+  bool within_scatter = false;   // |deviation| <= run_sd
+  // deviation / sqrt(target_uncertainty^2 + run_sd^2 / runs): the deviation in units of its own
+  // uncertainty (the target's and that of a mean of `runs` runs). consistent: |z| <= z_critical,
+  // Student's t at 95% for the Welch-Satterthwaite dof of that uncertainty (the target's taken as
+  // known, run_sd estimated with run_sd_dof): 1.96 when the scatter is well known, 3.18 when it
+  // rests on 3 dof and dominates.
   double z = NAN;
   double effective_dof = INFINITY;
   double z_critical = 1.959963984540054;
@@ -101,6 +111,7 @@ struct CalibrationResult {
   InverseSolution surrogate;               // the final surrogate LSQ solution
   std::vector<double> simulated_at_best;   // surrogate prediction at the recovered set, per target
   std::vector<double> simulated_se;        // its uncertainty (sqrt(se^2 + scatter^2))
+  std::vector<double> surrogate_residual_sd;  // per target: the final surface's weighted residual rms
   std::vector<UsedRun> runs;               // every run the calibration used, in order
   std::vector<HistoryPoint> history;
   long new_evaluations = 0, cache_hits = 0, failed_runs = 0;

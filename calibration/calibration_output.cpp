@@ -123,8 +123,8 @@ void write_calibration_outputs(const CalibrationResult& r, const MeasuredAngles&
   {
     std::ostringstream os;
     // simulated: the surrogate at the recovered set; verified_*: the verification runs there (if any)
-    os << "quantity,measured,measured_uncertainty,simulated,simulated_uncertainty,replicate_scatter,verified_mean,"
-          "verified_sd,verified_runs\n";
+    os << "quantity,measured,measured_uncertainty,simulated,simulated_uncertainty,replicate_scatter,"
+          "replicate_scatter_dof,surrogate_residual_sd,verified_mean,verified_sd,verified_runs,verified_run_sd\n";
     for (auto& f : r.json["fit"]) {
       const std::string q = f["quantity"].get<std::string>();
       const VerifiedQuantity* v = nullptr;
@@ -133,8 +133,10 @@ void write_calibration_outputs(const CalibrationResult& r, const MeasuredAngles&
           if (x.quantity == q) v = &x;
       os << q << "," << num(f["measured"].get<double>()) << "," << num(f["measured_uncertainty"].get<double>()) << ","
          << num(f["simulated"].get<double>()) << "," << num(f["simulated_uncertainty"].get<double>()) << ","
-         << num(f["replicate_scatter"].get<double>()) << "," << (v ? num(v->mean) : "nan") << ","
-         << (v ? num(v->sd) : "nan") << "," << (v ? v->runs : 0) << "\n";
+         << num(f["replicate_scatter"].get<double>()) << "," << f["replicate_scatter_dof"].get<int>() << ","
+         << (f["surrogate_residual_sd"].is_number() ? num(f["surrogate_residual_sd"].get<double>()) : "nan") << ","
+         << (v ? num(v->mean) : "nan") << ","
+         << (v ? num(v->sd) : "nan") << "," << (v ? v->runs : 0) << "," << (v ? num(v->run_sd) : "nan") << "\n";
     }
     write_file_atomic(dir / "fit.csv", os.str());
   }

@@ -70,6 +70,7 @@ ResponseSurface ResponseSurface::fit(const Box& box, const std::vector<std::vect
   double wss = (W.array() * res.array().square()).sum();
   double dof = ess - static_cast<double>(t);
   s.rms_ = (sw > 0 && dof > 0.5) ? std::sqrt(wss / sw * ess / dof) : std::sqrt(sw > 0 ? wss / sw : 0.0);
+  s.rms_dof_ = std::max(0.0, dof);
   return s;
 }
 

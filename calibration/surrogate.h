@@ -28,6 +28,7 @@ class ResponseSurface {
   /// Standard error of the fitted mean at p (from the weighted residual scatter).
   double standard_error(const std::vector<double>& p) const;
   double rms() const { return rms_; }  // weighted residual rms, dof-corrected
+  double residual_dof() const { return rms_dof_; }  // effective points - terms, behind rms()
   int degree() const { return degree_; }
   std::size_t terms() const { return exps_.size(); }
   static std::size_t terms_for(std::size_t n, int degree);
@@ -39,7 +40,7 @@ class ResponseSurface {
   std::vector<std::vector<int>> exps_;
   Eigen::VectorXd coef_;
   Eigen::MatrixXd cov_unit_;  // (X^T W X + ridge)^-1
-  double rms_ = 0;
+  double rms_ = 0, rms_dof_ = 0;
 };
 
 struct InverseProblem {

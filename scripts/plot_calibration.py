@@ -88,8 +88,9 @@ def calibration(d):
         ax.errorbar([0], [fnum(r["measured"])], [fnum(r["measured_uncertainty"])], fmt="ko", label="measured")
         ax.errorbar([1], [fnum(r["simulated"])], [fnum(r["simulated_uncertainty"])], fmt="rs",
                     label="surrogate at the recovered set")
-        if have_ver:  # bars: one run's replicate sd
-            ax.errorbar([2], [ver[k]], [fnum(r["replicate_scatter"])], fmt="gD",
+        if have_ver:  # bars: one run's sd (the verification's run_sd; older files: the replicate sd)
+            sd = fnum(r.get("verified_run_sd"))
+            ax.errorbar([2], [ver[k]], [fnum(r["replicate_scatter"]) if math.isnan(sd) else sd], fmt="gD",
                         label="mean of %d runs at the recovered set" % runs)
         ax.set_xlim(-0.6, 2.6 if have_ver else 1.6)
         ax.set_xticks([])

@@ -130,13 +130,14 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
       std::string seeds;
       for (auto s : v.seeds) seeds += (seeds.empty() ? "" : ", ") + std::to_string(s);
       std::fprintf(stderr, "  verification: %zu runs at the recovered set (seeds %s%s); z = deviation / "
-                   "sqrt(target uncertainty^2 + replicate sd^2 / runs), limit: Student's t at 95%% for its dof:\n", v.seeds.size(), seeds.c_str(),
+                   "sqrt(target uncertainty^2 + one run's sd^2 / runs), limit: Student's t at 95%% for its dof:\n", v.seeds.size(), seeds.c_str(),
                    v.failed ? (", " + std::to_string(v.failed) + " failed").c_str() : "");
       for (auto& q : v.quantities)
-        std::fprintf(stderr, "    %-18s run mean %9.4g (%d)  target %9.4g  deviation %+9.3g  z %+5.1f (limit %.2f)  %s  (%s one run's sd %.3g, %d dof)\n",
+        std::fprintf(stderr, "    %-18s run mean %9.4g (%d)  target %9.4g  deviation %+9.3g  z %+5.1f (limit %.2f)  %s  (%s one run's sd %.3g: replicates %.3g on %d dof, runs about the surrogate %.3g on %.0f)\n",
                      q.quantity.c_str(), q.mean, q.runs, q.target, q.deviation, q.z, q.z_critical,
                      q.consistent ? "consistent" : "INCONSISTENT", q.within_scatter ? "within" : "outside",
-                     q.replicate_scatter, q.replicate_scatter_dof);
+                     q.run_sd, q.replicate_scatter, q.replicate_scatter_dof, q.surrogate_residual_sd,
+                     q.surrogate_residual_dof);
     }
     for (auto& w : r.region.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
     std::fprintf(stderr, "outputs in %s\n", o->out.c_str());

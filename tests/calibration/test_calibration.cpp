@@ -267,6 +267,14 @@ TEST(Calibrate, VerificationRunsAtTheRecoveredSetInsideTheBudget) {
     EXPECT_EQ(q.replicate_scatter, whole.of(q.quantity)) << q.quantity;
     EXPECT_EQ(q.replicate_scatter_dof, whole.dof_of(q.quantity)) << q.quantity;
     EXPECT_GE(q.replicate_scatter_dof, 4) << q.quantity;
+    // runs about the final surface: the synthetic model's 0.3 deg noise, give or take (n ~ 20)
+    EXPECT_GT(q.surrogate_residual_sd, 0.1) << q.quantity;
+    EXPECT_LT(q.surrogate_residual_sd, 0.9) << q.quantity;
+    EXPECT_GT(q.surrogate_residual_dof, 5) << q.quantity;
+    // one run's sd is the larger of the two estimates, as in the objective's sigma
+    EXPECT_EQ(q.run_sd, std::max(q.replicate_scatter, q.surrogate_residual_sd)) << q.quantity;
+    EXPECT_EQ(q.run_sd_dof, q.run_sd == q.replicate_scatter ? q.replicate_scatter_dof : q.surrogate_residual_dof);
+    EXPECT_EQ(q.within_scatter, std::abs(q.deviation) <= q.run_sd);
     EXPECT_EQ(r.json["verification"]["quantities"][0]["replicate_scatter_dof"].get<int>(),
               ver.quantities[0].replicate_scatter_dof);
   }
@@ -278,7 +286,7 @@ TEST(Calibrate, VerificationRunsAtTheRecoveredSetInsideTheBudget) {
     EXPECT_NEAR(q.deviation, q.mean - q.target, 1e-12);
     EXPECT_EQ(q.consistent, std::abs(q.z) <= q.z_critical);
     // Welch-Satterthwaite: between the scatter's dof (the scatter alone) and infinity
-    EXPECT_GE(q.effective_dof, q.replicate_scatter_dof - 1e-9) << q.quantity;
+    EXPECT_GE(q.effective_dof, q.run_sd_dof - 1e-9) << q.quantity;
     EXPECT_NEAR(q.z_critical, student_t_975(q.effective_dof), 1e-12);
     EXPECT_GT(q.z_critical, 1.96);
   }
