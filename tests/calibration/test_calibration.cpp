@@ -328,6 +328,40 @@ TEST(Calibrate, ReplayDoesNotDependOnTheDatabaseOrder) {
     EXPECT_EQ(again.verification->quantities[k].replicate_scatter, first.verification->quantities[k].replicate_scatter);
 }
 
+// The reported 95% interval is the union of the linearised ellipse's and the 95% likelihood
+// region's of a global surrogate over every run (the ellipse alone can claim a precision a
+// curved or flat response does not support); the truth test takes either region.
+TEST(Calibrate, ReportedIntervalCoversTheLikelihoodRegion) {
+  SyntheticRigEvaluator ev(SyntheticConfig::parse("noise=0.6"));
+  const auto truth = std::map<std::string, double>{{"mu_s", 0.7}, {"mu_r", 0.6}};
+  auto v = ev.mean(truth);
+  RunDatabase db;
+  CalibrationOptions o;
+  o.budget = 26;
+  o.verify = 0;
+  o.seed = 7;
+  o.targets = {"alpha1", "alpha2", "beta1", "beta2"};
+  auto r = calibrate(measured_from(v, 0.3, truth), ev, db, o);
+  const auto& lr = r.json["likelihood_region95"];
+  ASSERT_FALSE(lr.is_null());
+  EXPECT_GT(lr["runs"].get<long>(), 20);
+  EXPECT_GE(lr["threshold"].get<double>(), lr["chi2_min"].get<double>() + 5.99 - 1e-9);
+  for (std::size_t j = 0; j < r.box.size(); ++j) {
+    const auto& n = r.box.names[j];
+    const double llo = lr["interval95"][n][0].get<double>(), lhi = lr["interval95"][n][1].get<double>();
+    EXPECT_LT(llo, lhi) << n;
+    EXPECT_LE(r.region.interval95[j].first, llo + 1e-12) << n;
+    EXPECT_GE(r.region.interval95[j].second, lhi - 1e-12) << n;
+    // the recovered set lies in it (the global and local surrogates agree on this smooth model)
+    EXPECT_GE(r.recovered[j], llo - 0.05) << n;
+    EXPECT_LE(r.recovered[j], lhi + 0.05) << n;
+  }
+  ASSERT_TRUE(r.json.contains("truth_in_ellipse95"));
+  EXPECT_EQ(r.json["truth_in_region95"].get<bool>(),
+            r.json["truth_in_ellipse95"].get<bool>() || r.json["truth_in_likelihood_region95"].get<bool>());
+  EXPECT_TRUE(r.json["truth_in_region95"].get<bool>());
+}
+
 TEST(Identifiability, ValleyWarningSaysWhyItFires) {
   Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
   auto warning = [&](const Eigen::Matrix2d& cov) {
