@@ -232,15 +232,22 @@ TEST(Calibrate, RunsInTheFitAreCountedWithTheirOrigins) {
 
 // --verify N: after the search, N runs at the recovered set with seeds the search did not use
 // there, inside the budget; a rerun finds the same runs (no new one); too small a budget is an error.
+// Options of a synthetic calibration (targets: all of the measured file unless given).
+static CalibrationOptions synthetic_options(long budget, int verify, std::uint64_t seed, std::vector<std::string> targets = {}) {
+  CalibrationOptions o;
+  o.budget = budget;
+  o.verify = verify;
+  o.seed = seed;
+  o.targets = std::move(targets);
+  return o;
+}
+
 TEST(Calibrate, VerificationRunsAtTheRecoveredSetInsideTheBudget) {
   SyntheticRigEvaluator ev(SyntheticConfig::parse("noise=0.3"));
   const auto truth = std::map<std::string, double>{{"mu_s", 0.6}, {"mu_r", 0.4}};
   auto v = ev.mean(truth);
   RunDatabase db;
-  CalibrationOptions o;
-  o.budget = 24;
-  o.verify = 3;
-  o.seed = 11;
+  CalibrationOptions o = synthetic_options(24, 3, 11);
   auto r = calibrate(measured_from(v, 0.3, truth), ev, db, o);
   ASSERT_TRUE(r.verification);
   const Verification& ver = *r.verification;
@@ -306,10 +313,7 @@ TEST(Calibrate, ReplayDoesNotDependOnTheDatabaseOrder) {
   SyntheticRigEvaluator ev(SyntheticConfig::parse("noise=0.3"));
   const auto truth = std::map<std::string, double>{{"mu_s", 0.5}, {"mu_r", 0.7}};
   auto v = ev.mean(truth);
-  CalibrationOptions o;
-  o.budget = 22;
-  o.verify = 2;
-  o.seed = 5;
+  const CalibrationOptions o = synthetic_options(22, 2, 5);
   RunDatabase db;
   auto first = calibrate(measured_from(v, 0.3, truth), ev, db, o);
   auto recs = db.records(ev.experiment_hash());
@@ -334,14 +338,9 @@ TEST(Calibrate, ReplayDoesNotDependOnTheDatabaseOrder) {
 TEST(Calibrate, ReportedIntervalCoversTheLikelihoodRegion) {
   SyntheticRigEvaluator ev(SyntheticConfig::parse("noise=0.6"));
   const auto truth = std::map<std::string, double>{{"mu_s", 0.7}, {"mu_r", 0.6}};
-  auto v = ev.mean(truth);
   RunDatabase db;
-  CalibrationOptions o;
-  o.budget = 26;
-  o.verify = 0;
-  o.seed = 7;
-  o.targets = {"alpha1", "alpha2", "beta1", "beta2"};
-  auto r = calibrate(measured_from(v, 0.3, truth), ev, db, o);
+  auto r = calibrate(measured_from(ev.mean(truth), 0.3, truth), ev, db,
+                     synthetic_options(26, 0, 7, {"alpha1", "alpha2", "beta1", "beta2"}));
   const auto& lr = r.json["likelihood_region95"];
   ASSERT_FALSE(lr.is_null());
   EXPECT_GT(lr["runs"].get<long>(), 20);
