@@ -655,18 +655,10 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
     double chi2_min = 0, threshold = 0;
     long runs = 0;
     std::vector<int> degrees;
-    std::vector<const ResponseSurface*> surf;
-    std::vector<double> sigma, measured;
+    InverseProblem prob;       // the global surfaces, the targets and their sigma
     std::vector<double> axis;  // principal axis of the region's grid points (unit), and its length
     double extent = 0;
-    double chi2(const std::vector<double>& p) const {
-      double c = 0;
-      for (std::size_t k = 0; k < surf.size(); ++k) {
-        const double d = (surf[k]->value(p) - measured[k]) / sigma[k];
-        c += d * d;
-      }
-      return c;
-    }
+    double chi2(const std::vector<double>& p) const { return surrogate_chi2(prob, p); }
   };
   std::optional<LikelihoodRegion> lr;
   Calibrator::Analysis global;
@@ -674,9 +666,10 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
     global = c.analyse(a.sol.p, -1.0, Calibrator::kVerifyIteration);
     if (!global.sol.p.empty() && global.surf.size() == c.obj.quantities.size() && global.sigma.size() == global.surf.size()) {
       LikelihoodRegion L;
-      for (auto& sf : global.surf) L.surf.push_back(&sf), L.degrees.push_back(sf.degree());
-      L.sigma = global.sigma;
-      for (auto& t : c.obj.targets) L.measured.push_back(t.value);
+      L.prob.box = box;
+      for (auto& sf : global.surf) L.prob.surfaces.push_back(&sf), L.degrees.push_back(sf.degree());
+      L.prob.sigma = global.sigma;
+      for (auto& t : c.obj.targets) L.prob.measured.push_back(t.value);
       for (auto& [org, count] : global.fit_origins) L.runs += count;
       const std::size_t n = box.size();
       const int per_axis = n == 1 ? 401 : n == 2 ? 121 : 41;
@@ -749,27 +742,19 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
       const double range = box.hi[jj] - box.lo[jj];
       const bool was = r.region.identifiable[jj];
       r.region.identifiable[jj] = was && (e.second - e.first) <= o.identifiable_fraction * range + 1e-12;
-      if (was && !r.region.identifiable[jj]) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf, "%s is not identifiable from these targets: its 95%% interval [%.3g, %.3g] spans %.0f%% of its bounds (threshold %.0f%%)",
-                      box.names[jj].c_str(), e.first, e.second, 100 * (e.second - e.first) / range, 100 * o.identifiable_fraction);
-        r.region.warnings.push_back(buf);
-      }
+      if (was && !r.region.identifiable[jj])
+        r.region.warnings.push_back(not_identifiable_warning(box.names[jj], e.first, e.second, range, o.identifiable_fraction));
       r.region.decimals[jj] = std::min(r.region.decimals[jj], supported_decimals(0.5 * (e.second - e.first)));
     }
     bool any_not = false;
     for (std::size_t jj = 0; jj < box.size(); ++jj) any_not = any_not || !r.region.identifiable[jj];
     if (box.size() >= 2 && any_not && !r.region.valley && !lr->axis.empty()) {
       r.region.valley = Valley{lr->axis, lr->extent};
-      std::string dir;
       char buf[64];
-      for (std::size_t jj = 0; jj < box.size(); ++jj) {
-        std::snprintf(buf, sizeof buf, "%s%+.2f %s", jj ? " " : "", lr->axis[jj], box.names[jj].c_str());
-        dir += buf;
-      }
       std::snprintf(buf, sizeof buf, "%.3g", lr->extent);
       r.region.warnings.push_back("valley: the 95% likelihood region is too wide to identify every parameter; its "
-                                  "longest axis runs along (" + dir + "), " + buf + " long inside the bounds");
+                                  "longest axis runs along (" + direction_text(box, lr->axis) + "), " + buf +
+                                  " long inside the bounds");
     }
   }
   r.simulated_at_best = a.pred;

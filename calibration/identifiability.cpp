@@ -24,6 +24,25 @@ double round_to(double x, int d) {
   return std::round(x * f) / f;
 }
 
+std::string not_identifiable_warning(const std::string& name, double lo, double hi, double range, double fraction) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "%s is not identifiable from these targets: its 95%% interval [%.3g, %.3g] spans %.0f%% of "
+                "its bounds (threshold %.0f%%)",
+                name.c_str(), lo, hi, 100.0 * (hi - lo) / range, 100.0 * fraction);
+  return buf;
+}
+
+std::string direction_text(const Box& box, const std::vector<double>& d) {
+  std::string dir;
+  char buf[64];
+  for (std::size_t j = 0; j < d.size(); ++j) {
+    std::snprintf(buf, sizeof buf, "%s%+.2f %s", j ? " " : "", d[j], box.names[j].c_str());
+    dir += buf;
+  }
+  return dir;
+}
+
 RegionReport analyse_region(const Box& box, const std::vector<double>& est, const Eigen::MatrixXd& cov,
                             double fraction, double ratio) {
   const std::size_t n = box.size();
@@ -41,14 +60,7 @@ RegionReport analyse_region(const Box& box, const std::vector<double>& est, cons
               (est[j] + h) <= box.hi[j] + 1e-12;
     r.identifiable.push_back(id);
     r.decimals.push_back(supported_decimals(std::isfinite(h) ? h : range));
-    if (!id) {
-      char buf[256];
-      std::snprintf(buf, sizeof buf,
-                    "%s is not identifiable from these targets: its 95%% interval [%.3g, %.3g] spans %.0f%% of "
-                    "its bounds (threshold %.0f%%)",
-                    box.names[j].c_str(), lo, hi, 100.0 * (hi - lo) / range, 100.0 * fraction);
-      r.warnings.push_back(buf);
-    }
+    if (!id) r.warnings.push_back(not_identifiable_warning(box.names[j], lo, hi, range, fraction));
   }
   if (!ok) {
     r.warnings.push_back("the covariance could not be computed: no confidence region");
@@ -82,12 +94,7 @@ RegionReport analyse_region(const Box& box, const std::vector<double>& est, cons
     for (std::size_t j = 0; j < n; ++j) v.direction.push_back(d[j]);
     v.extent = std::max(0.0, thi - tlo);
     r.valley = v;
-    std::string dir;
-    char buf[64];
-    for (std::size_t j = 0; j < n; ++j) {
-      std::snprintf(buf, sizeof buf, "%s%+.2f %s", j ? " " : "", d[j], box.names[j].c_str());
-      dir += buf;
-    }
+    const std::string dir = direction_text(box, v.direction);
     // Why it fires: the region's shape (axis ratio), or a parameter the targets leave undetermined
     // (then the region may be wide in every direction, and its longest axis is still the one to show).
     std::string unid;

@@ -43,6 +43,12 @@ double round_to(double x, int decimals);
 RegionReport analyse_region(const Box& box, const std::vector<double>& estimate, const Eigen::MatrixXd& cov,
                             double fraction = 0.10, double ratio = 10.0);
 
+/// The warnings' wording, shared by every region that reports them: "NAME is not identifiable
+/// from these targets: its 95% interval [lo, hi] spans P% of its bounds (threshold F%)", and a
+/// direction as "+0.71 mu_s -0.71 mu_r".
+std::string not_identifiable_warning(const std::string& name, double lo, double hi, double range, double fraction);
+std::string direction_text(const Box& box, const std::vector<double>& d);
+
 /// Is q inside the 95% ellipse around the estimate?
 bool in_region(const RegionReport& r, const Eigen::MatrixXd& cov, const std::vector<double>& q);
 
