@@ -650,113 +650,32 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   // support. Beside it: the 95% likelihood region of one global surrogate over every run of the
   // search, chi2(p) <= chi2_min + inflation * chi2_{n,0.95} on a grid over the bounds. The reported
   // interval is the union of the two, so no precision is claimed that either denies.
-  struct LikelihoodRegion {
-    std::vector<std::pair<double, double>> interval;
-    double chi2_min = 0, threshold = 0;
-    long runs = 0;
+  struct GlobalSurface {  // the likelihood region's chi2: the global surfaces, the targets and their sigma
+    InverseProblem prob;
     std::vector<int> degrees;
-    InverseProblem prob;       // the global surfaces, the targets and their sigma
-    std::vector<double> axis;  // principal axis of the region's grid points (unit), and its length
-    double extent = 0;
+    long runs = 0;
     double chi2(const std::vector<double>& p) const { return surrogate_chi2(prob, p); }
   };
-  std::optional<LikelihoodRegion> lr;
+  std::optional<GlobalSurface> gs;
   Calibrator::Analysis global;
-  if (box.size() <= 3 && o.method != "nlopt") {
+  if (likelihood_grid_points(box.size()) > 0 && o.method != "nlopt") {
     global = c.analyse(a.sol.p, -1.0, Calibrator::kVerifyIteration);
     if (!global.sol.p.empty() && global.surf.size() == c.obj.quantities.size() && global.sigma.size() == global.surf.size()) {
-      LikelihoodRegion L;
-      L.prob.box = box;
-      for (auto& sf : global.surf) L.prob.surfaces.push_back(&sf), L.degrees.push_back(sf.degree());
-      L.prob.sigma = global.sigma;
-      for (auto& t : c.obj.targets) L.prob.measured.push_back(t.value);
-      for (auto& [org, count] : global.fit_origins) L.runs += count;
-      const std::size_t n = box.size();
-      const int per_axis = n == 1 ? 401 : n == 2 ? 121 : 41;
-      std::vector<std::vector<double>> pts;
-      std::vector<double> chis;
-      std::vector<int> idx(n, 0);
-      while (true) {
-        std::vector<double> q(n);
-        for (std::size_t jj = 0; jj < n; ++jj) q[jj] = box.lo[jj] + (box.hi[jj] - box.lo[jj]) * idx[jj] / (per_axis - 1);
-        chis.push_back(L.chi2(q));
-        pts.push_back(q);
-        std::size_t jj = 0;
-        while (jj < n && ++idx[jj] == per_axis) idx[jj++] = 0;
-        if (jj == n) break;
-      }
-      L.chi2_min = std::min(*std::min_element(chis.begin(), chis.end()), L.chi2(global.sol.p));
-      L.threshold = L.chi2_min + std::max(1.0, global.sol.inflation) * chi2_95(n);
-      L.interval.assign(n, {INFINITY, -INFINITY});
-      for (std::size_t i = 0; i < pts.size(); ++i)
-        if (chis[i] <= L.threshold)
-          for (std::size_t jj = 0; jj < n; ++jj) {
-            const double half = 0.5 * (box.hi[jj] - box.lo[jj]) / (per_axis - 1);
-            L.interval[jj].first = std::min(L.interval[jj].first, std::max(box.lo[jj], pts[i][jj] - half));
-            L.interval[jj].second = std::max(L.interval[jj].second, std::min(box.hi[jj], pts[i][jj] + half));
-          }
-      {  // principal axis of the region (in parameter units) and the region's length along it
-        Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
-        Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
-        long cnt = 0;
-        for (std::size_t i = 0; i < pts.size(); ++i)
-          if (chis[i] <= L.threshold) mean += Eigen::Map<const Eigen::VectorXd>(pts[i].data(), n), ++cnt;
-        if (cnt > 1) {
-          mean /= cnt;
-          for (std::size_t i = 0; i < pts.size(); ++i)
-            if (chis[i] <= L.threshold) {
-              Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(pts[i].data(), n) - mean;
-              cov += d * d.transpose();
-            }
-          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(cov);
-          Eigen::VectorXd ax = es.eigenvectors().col(n - 1);
-          if (ax[0] < 0) ax = -ax;
-          double pmin = INFINITY, pmax = -INFINITY;
-          for (std::size_t i = 0; i < pts.size(); ++i)
-            if (chis[i] <= L.threshold) {
-              const double pr = Eigen::Map<const Eigen::VectorXd>(pts[i].data(), n).dot(ax);
-              pmin = std::min(pmin, pr), pmax = std::max(pmax, pr);
-            }
-          L.axis.assign(ax.data(), ax.data() + n);
-          L.extent = pmax - pmin;
-        }
-      }
-      if (std::isfinite(L.interval[0].first)) lr = L;
+      GlobalSurface g;
+      g.prob.box = box;
+      for (auto& sf : global.surf) g.prob.surfaces.push_back(&sf), g.degrees.push_back(sf.degree());
+      g.prob.sigma = global.sigma;
+      for (auto& t : c.obj.targets) g.prob.measured.push_back(t.value);
+      for (auto& [org, count] : global.fit_origins) g.runs += count;
+      r.likelihood = likelihood_region(box, [&g](const std::vector<double>& q) { return g.chi2(q); }, global.sol.p,
+                                       global.sol.inflation);
+      if (r.likelihood) gs = std::move(g);
     }
   }
-  if (lr) {
-    for (std::size_t jj = 0; jj < box.size(); ++jj) {
-      auto& e = r.region.interval95[jj];
-      const auto& l = lr->interval[jj];
-      const double we = e.second - e.first, wl = l.second - l.first;
-      if (wl > 1.5 * we + 1e-12 || l.first < e.first - 0.25 * we || l.second > e.second + 0.25 * we) {
-        char buf[400];
-        std::snprintf(buf, sizeof buf,
-                      "%s: the linearised 95%% interval [%.3g, %.3g] is narrower than the 95%% likelihood region of a "
-                      "global surrogate over all %ld runs, [%.3g, %.3g] (the response is curved or flat there): the "
-                      "reported interval is their union",
-                      box.names[jj].c_str(), e.first, e.second, lr->runs, l.first, l.second);
-        r.region.warnings.push_back(buf);
-      }
-      e = {std::min(e.first, l.first), std::max(e.second, l.second)};
-      const double range = box.hi[jj] - box.lo[jj];
-      const bool was = r.region.identifiable[jj];
-      r.region.identifiable[jj] = was && (e.second - e.first) <= o.identifiable_fraction * range + 1e-12;
-      if (was && !r.region.identifiable[jj])
-        r.region.warnings.push_back(not_identifiable_warning(box.names[jj], e.first, e.second, range, o.identifiable_fraction));
-      r.region.decimals[jj] = std::min(r.region.decimals[jj], supported_decimals(0.5 * (e.second - e.first)));
-    }
-    bool any_not = false;
-    for (std::size_t jj = 0; jj < box.size(); ++jj) any_not = any_not || !r.region.identifiable[jj];
-    if (box.size() >= 2 && any_not && !r.region.valley && !lr->axis.empty()) {
-      r.region.valley = Valley{lr->axis, lr->extent};
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.3g", lr->extent);
-      r.region.warnings.push_back("valley: the 95% likelihood region is too wide to identify every parameter; its "
-                                  "longest axis runs along (" + direction_text(box, lr->axis) + "), " + buf +
-                                  " long inside the bounds");
-    }
-  }
+  const auto& lr = r.likelihood;
+  if (lr)
+    widen_by_likelihood_region(r.region, box, *lr, "a global surrogate over all " + std::to_string(gs->runs) + " runs",
+                               o.identifiable_fraction);
   r.simulated_at_best = a.pred;
   r.simulated_se = a.pred_sigma;
   for (auto& sf : a.surf) r.surrogate_residual_sd.push_back(sf.rms());
@@ -876,7 +795,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
     json li;
     for (std::size_t jj = 0; jj < box.size(); ++jj) li[box.names[jj]] = {lr->interval[jj].first, lr->interval[jj].second};
     j["likelihood_region95"] = {{"interval95", li}, {"chi2_min", lr->chi2_min}, {"threshold", lr->threshold},
-                                {"runs", lr->runs}, {"degrees", lr->degrees},
+                                {"runs", gs->runs}, {"degrees", gs->degrees},
                                 {"rule", "global surrogate over every run of the search; chi2 <= chi2_min + "
                                          "max(1, chi2/dof) * chi2_{n,0.95} on a grid over the bounds"}};
   } else {
@@ -891,7 +810,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
     }
     if (all && a.sol.covariance_ok) {
       const bool in_ellipse = in_region(r.region, r.covariance, q);
-      const bool in_likelihood = lr && lr->chi2(q) <= lr->threshold;
+      const bool in_likelihood = lr && lr->inside(gs->chi2(q));
       r.truth_in_region = in_ellipse || in_likelihood;
       j["truth_in_region95"] = r.truth_in_region;
       j["truth_in_ellipse95"] = in_ellipse;

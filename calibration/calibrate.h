@@ -120,6 +120,7 @@ struct CalibrationResult {
   std::map<std::string, double> base_material;  // the experiment's (Evaluator::base_material)
   std::map<std::string, long> fit_origins;      // successful runs in the final surrogate fit, per origin
   std::optional<Verification> verification;     // with CalibrationOptions::verify > 0
+  std::optional<LikelihoodRegion> likelihood;   // the global surrogate's 95% likelihood region (<= 3 free, not nlopt)
   nlohmann::json json;                     // calibration.json
 };
 

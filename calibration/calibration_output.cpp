@@ -1,6 +1,7 @@
 // cargoslip calibration: the output folder of a calibration: calibration.json, evaluations.csv,
-// convergence.csv, fit.csv (fitted vs measured), region.csv (the 95% ellipse), material.toml,
-// and the plots made by scripts/plot_calibration.py.
+// convergence.csv, fit.csv (fitted vs measured), region.csv (the 95% ellipse),
+// likelihood_region.csv (the global surrogate's chi2 on its grid), material.toml, and the plots
+// made by scripts/plot_calibration.py.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -154,6 +155,27 @@ void write_calibration_outputs(const CalibrationResult& r, const MeasuredAngles&
       os << num(r.recovered[0] + p[0]) << "," << num(r.recovered[1] + p[1]) << "\n";
     }
     write_file_atomic(dir / "region.csv", os.str());
+  } else {
+    std::filesystem::remove(dir / "region.csv");  // none from an earlier calibration in this folder
+  }
+  if (r.likelihood) {  // one or two parameters: the whole grid; three: the points inside only
+    const auto& l = *r.likelihood;
+    std::ostringstream os;
+    for (auto& n : r.box.names) os << n << ",";
+    os << "chi2,inside\n";
+    char buf[32];
+    for (std::size_t i = 0; i < l.points.size(); ++i) {
+      if (r.box.size() > 2 && !l.inside(l.chi2[i])) continue;
+      for (double v : l.points[i]) {
+        std::snprintf(buf, sizeof buf, "%.6g,", v);
+        os << buf;
+      }
+      std::snprintf(buf, sizeof buf, "%.5g", l.chi2[i]);
+      os << buf << "," << (l.inside(l.chi2[i]) ? 1 : 0) << "\n";
+    }
+    write_file_atomic(dir / "likelihood_region.csv", os.str());
+  } else {
+    std::filesystem::remove(dir / "likelihood_region.csv");
   }
   write_file_atomic(dir / "material.toml", material_toml(r, m, o));
   if (plots) run_plot_script({"calibration", dir.string()});

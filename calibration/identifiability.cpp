@@ -2,6 +2,7 @@
 // (see identifiability.h).
 #include "calibration/identifiability.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -122,6 +123,100 @@ bool in_region(const RegionReport& r, const Eigen::MatrixXd& cov, const std::vec
   for (std::size_t j = 0; j < n; ++j) d[j] = q[j] - r.estimate[j];
   double m = d.dot(cov.ldlt().solve(d));
   return m <= r.chi2_quantile;
+}
+
+int likelihood_grid_points(std::size_t n) { return n == 1 ? 401 : n == 2 ? 121 : n == 3 ? 41 : 0; }
+
+std::optional<LikelihoodRegion> likelihood_region(const Box& box,
+                                                  const std::function<double(const std::vector<double>&)>& chi2,
+                                                  const std::vector<double>& best, double inflation, int per_axis) {
+  const std::size_t n = box.size();
+  if (per_axis <= 0) per_axis = likelihood_grid_points(n);
+  if (n == 0 || per_axis < 2) return std::nullopt;
+  LikelihoodRegion L;
+  L.per_axis = per_axis;
+  std::vector<int> idx(n, 0);
+  while (true) {  // the grid, first parameter fastest
+    std::vector<double> q(n);
+    for (std::size_t j = 0; j < n; ++j) q[j] = box.lo[j] + (box.hi[j] - box.lo[j]) * idx[j] / (per_axis - 1);
+    L.chi2.push_back(chi2(q));
+    L.points.push_back(q);
+    std::size_t j = 0;
+    while (j < n && ++idx[j] == per_axis) idx[j++] = 0;
+    if (j == n) break;
+  }
+  L.chi2_min = std::min(*std::min_element(L.chi2.begin(), L.chi2.end()), chi2(best));
+  L.threshold = L.chi2_min + std::max(1.0, inflation) * chi2_95(n);
+  L.interval.assign(n, {INFINITY, -INFINITY});
+  for (std::size_t i = 0; i < L.points.size(); ++i)
+    if (L.inside(L.chi2[i]))
+      for (std::size_t j = 0; j < n; ++j) {
+        const double half = 0.5 * (box.hi[j] - box.lo[j]) / (per_axis - 1);
+        L.interval[j].first = std::min(L.interval[j].first, std::max(box.lo[j], L.points[i][j] - half));
+        L.interval[j].second = std::max(L.interval[j].second, std::min(box.hi[j], L.points[i][j] + half));
+      }
+  if (!std::isfinite(L.interval[0].first)) return std::nullopt;
+  // principal axis of the inside points (in parameter units) and the region's length along it
+  Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
+  long cnt = 0;
+  for (std::size_t i = 0; i < L.points.size(); ++i)
+    if (L.inside(L.chi2[i])) mean += Eigen::Map<const Eigen::VectorXd>(L.points[i].data(), n), ++cnt;
+  if (cnt > 1) {
+    mean /= cnt;
+    for (std::size_t i = 0; i < L.points.size(); ++i)
+      if (L.inside(L.chi2[i])) {
+        Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(L.points[i].data(), n) - mean;
+        cov += d * d.transpose();
+      }
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(cov);
+    Eigen::VectorXd ax = es.eigenvectors().col(n - 1);
+    if (ax[0] < 0) ax = -ax;
+    double pmin = INFINITY, pmax = -INFINITY;
+    for (std::size_t i = 0; i < L.points.size(); ++i)
+      if (L.inside(L.chi2[i])) {
+        const double pr = Eigen::Map<const Eigen::VectorXd>(L.points[i].data(), n).dot(ax);
+        pmin = std::min(pmin, pr), pmax = std::max(pmax, pr);
+      }
+    L.axis.assign(ax.data(), ax.data() + n);
+    L.extent = pmax - pmin;
+  }
+  return L;
+}
+
+void widen_by_likelihood_region(RegionReport& r, const Box& box, const LikelihoodRegion& l, const std::string& what,
+                                double fraction) {
+  const std::size_t n = box.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    auto& e = r.interval95[j];
+    const auto& li = l.interval[j];
+    const double we = e.second - e.first, wl = li.second - li.first;
+    if (wl > 1.5 * we + 1e-12 || li.first < e.first - 0.25 * we || li.second > e.second + 0.25 * we) {
+      char buf[400];
+      std::snprintf(buf, sizeof buf,
+                    "%s: the linearised 95%% interval [%.3g, %.3g] is narrower than the 95%% likelihood region of "
+                    "%s, [%.3g, %.3g] (the response is curved or flat there): the reported interval is their union",
+                    box.names[j].c_str(), e.first, e.second, what.c_str(), li.first, li.second);
+      r.warnings.push_back(buf);
+    }
+    e = {std::min(e.first, li.first), std::max(e.second, li.second)};
+    const double range = box.hi[j] - box.lo[j];
+    const bool was = r.identifiable[j];
+    r.identifiable[j] = was && (e.second - e.first) <= fraction * range + 1e-12;
+    if (was && !r.identifiable[j])
+      r.warnings.push_back(not_identifiable_warning(box.names[j], e.first, e.second, range, fraction));
+    r.decimals[j] = std::min(r.decimals[j], supported_decimals(0.5 * (e.second - e.first)));
+  }
+  bool any_not = false;
+  for (std::size_t j = 0; j < n; ++j) any_not = any_not || !r.identifiable[j];
+  if (n >= 2 && any_not && !r.valley && !l.axis.empty()) {
+    r.valley = Valley{l.axis, l.extent};
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g", l.extent);
+    r.warnings.push_back("valley: the 95% likelihood region is too wide to identify every parameter; its "
+                         "longest axis runs along (" + direction_text(box, l.axis) + "), " + buf +
+                         " long inside the bounds");
+  }
 }
 
 }  // namespace cs::calib

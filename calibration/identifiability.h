@@ -9,6 +9,7 @@
 // Reported values are rounded to the interval: decimals of the half width's first digit.
 #pragma once
 #include <Eigen/Dense>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -51,5 +52,43 @@ std::string direction_text(const Box& box, const std::vector<double>& d);
 
 /// Is q inside the 95% ellipse around the estimate?
 bool in_region(const RegionReport& r, const Eigen::MatrixXd& cov, const std::vector<double>& q);
+
+/// The 95% likelihood region of a chi2 surface over the bounds, found on a regular grid (not
+/// through one point's curvature, as the ellipse is): the grid points q with
+///   chi2(q) <= chi2_min + max(1, inflation) * chi2_{n,0.95},
+/// chi2_min the least of the grid's values and chi2(best). Each parameter's interval is the range
+/// of the inside points widened by half a grid step and clipped to the bounds; the principal axis
+/// is the inside points' leading eigenvector (first component >= 0), and the extent their length
+/// along it.
+struct LikelihoodRegion {
+  std::vector<std::pair<double, double>> interval;
+  double chi2_min = 0, threshold = 0;
+  std::vector<double> axis;  // unit, in parameter units; empty with fewer than two inside points
+  double extent = 0;
+  int per_axis = 0;                          // grid points per parameter, bounds included
+  std::vector<std::vector<double>> points;   // the grid, the first parameter fastest
+  std::vector<double> chi2;                  // chi2 at each point
+  bool inside(double chi2_value) const { return chi2_value <= threshold; }
+};
+
+/// Grid points per parameter by default: 401 (one parameter), 121 (two), 41 (three); 0 beyond
+/// (no scan: the grid would not fit).
+int likelihood_grid_points(std::size_t n);
+
+/// nullopt when no grid point is inside (chi2 not finite anywhere) or the box has more than three
+/// parameters and per_axis is not given.
+std::optional<LikelihoodRegion> likelihood_region(const Box& box,
+                                                  const std::function<double(const std::vector<double>&)>& chi2,
+                                                  const std::vector<double>& best, double inflation, int per_axis = 0);
+
+/// Widens a region report by a likelihood region so that no precision is claimed that either
+/// denies: each interval becomes the union of the two (with a warning where the ellipse's was
+/// narrower: wider by half, or either end beyond a quarter of its width), a parameter stays
+/// identifiable only if the union is, the decimals follow the union, and with two or more
+/// parameters of which one is not identifiable and no valley yet, the valley is the likelihood
+/// region's principal axis. `what` names the surface in the warnings ("a global surrogate over
+/// all 28 runs").
+void widen_by_likelihood_region(RegionReport& r, const Box& box, const LikelihoodRegion& l, const std::string& what,
+                                double fraction = 0.10);
 
 }  // namespace cs::calib

@@ -49,6 +49,36 @@ def grid(csv_path, outdir):
     fig.savefig(os.path.join(outdir, "grid_heatmaps.png"), dpi=110)
 
 
+def likelihood_grid(d, free):
+    """The global surrogate's chi2 on its grid (likelihood_region.csv) as (X, Y, chi2) arrays for
+    a contour, or None where the folder has none (more than two free parameters, NLopt, older)."""
+    path = os.path.join(d, "likelihood_region.csv")
+    if not os.path.exists(path):
+        return None
+    rows = read_csv(path)
+    if not rows or free[0] not in rows[0] or free[1] not in rows[0] or len(rows[0]) != 4:
+        return None
+    xs = sorted({fnum(r[free[0]]) for r in rows})
+    ys = sorted({fnum(r[free[1]]) for r in rows})
+    if len(xs) * len(ys) != len(rows):
+        return None
+    z = np.array([fnum(r["chi2"]) for r in rows]).reshape(len(ys), len(xs))  # first parameter fastest
+    return np.array(xs), np.array(ys), z
+
+
+def draw_likelihood(ax, d, j, free, colour, label):
+    g = likelihood_grid(d, free)
+    lr = j.get("likelihood_region95")
+    if g is None or not lr:
+        return False
+    x, y, z = g
+    t = lr["threshold"]
+    ax.contourf(x, y, z, levels=[-np.inf, t], colors=[colour], alpha=0.15)
+    ax.contour(x, y, z, levels=[t], colors=[colour], linestyles="--", linewidths=1)
+    ax.plot([], [], colour + "--", label=label)
+    return True
+
+
 def calibration(d):
     j = json.load(open(os.path.join(d, "calibration.json")))
     free = j["free"]
@@ -109,11 +139,18 @@ def calibration(d):
     reg = os.path.join(d, "region.csv")
     if len(free) >= 2 and os.path.exists(reg):
         evs = read_csv(os.path.join(d, "evaluations.csv"))
-        fig, ax = plt.subplots(figsize=(6, 5))
+        fig, ax = plt.subplots(figsize=(6, 6.4))
         ax.scatter([fnum(r[free[0]]) for r in evs], [fnum(r[free[1]]) for r in evs], s=12, c="gray",
                    label="evaluations")
         rr = read_csv(reg)
-        ax.plot([fnum(r[free[0]]) for r in rr], [fnum(r[free[1]]) for r in rr], "b-", label="95% region")
+        ax.plot([fnum(r[free[0]]) for r in rr], [fnum(r[free[1]]) for r in rr], "b-",
+                label="95% ellipse (local surrogate's curvature)")
+        draw_likelihood(ax, d, j, free, "b", "95%% likelihood region (global surrogate, %s runs)" %
+                        j["likelihood_region95"]["runs"] if j.get("likelihood_region95") else "")
+        iv = j["interval95"]  # the reported intervals: the union of the two
+        ax.add_patch(plt.Rectangle((iv[free[0]][0], iv[free[1]][0]), iv[free[0]][1] - iv[free[0]][0],
+                                   iv[free[1]][1] - iv[free[1]][0], fill=False, ec="k", ls=":", lw=1.2,
+                                   label="reported 95% intervals"))
         rec = j["recovered_unrounded"]
         ax.plot(rec[free[0]], rec[free[1]], "b+", ms=12, label="recovered")
         if j.get("truth") and free[0] in j["truth"] and free[1] in j["truth"]:
@@ -123,7 +160,7 @@ def calibration(d):
         ax.set_ylim(b[free[1]])
         ax.set_xlabel(free[0])
         ax.set_ylabel(free[1])
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
         ax.set_title("confidence region" + (" (VALLEY)" if j.get("valley") else ""))
         fig.tight_layout()
         fig.savefig(os.path.join(d, "region.png"), dpi=110)
@@ -132,7 +169,7 @@ def calibration(d):
 def regions(out, dirs):
     """The 95% regions of several calibrations of the same free pair, with their recovered sets,
     the union of their runs and the truth: does a calibration with more targets narrow the region?"""
-    fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    fig, ax = plt.subplots(figsize=(6.5, 7))
     colours = ["b", "r", "g", "m", "c"]
     free, truth, bounds, seen = None, None, None, set()
     for k, d in enumerate(dirs):
@@ -151,6 +188,7 @@ def regions(out, dirs):
             os.path.basename(os.path.normpath(d)), "+".join(j["targets"]) if len(j["targets"]) <= 4 else
             "%d targets" % len(j["targets"]), j["evaluations"], free[0], w[0], free[1], w[1])
         ax.plot([fnum(r[free[0]]) for r in rr], [fnum(r[free[1]]) for r in rr], c + "-", label=label)
+        draw_likelihood(ax, d, j, free, c, "  its likelihood region (global surrogate)")
         rec = j["recovered_unrounded"]
         ax.plot(rec[free[0]], rec[free[1]], c + "+", ms=12)
     ax.scatter([p[0] for p in seen], [p[1] for p in seen], s=10, c="gray", label="runs", zorder=0)
@@ -160,8 +198,8 @@ def regions(out, dirs):
     ax.set_ylim(bounds[free[1]])
     ax.set_xlabel(free[0])
     ax.set_ylabel(free[1])
-    ax.legend(fontsize=7, loc="lower left")
-    ax.set_title("95% confidence regions (+: recovered)")
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=1)
+    ax.set_title("95% regions: ellipses (solid), likelihood regions (dashed, shaded); +: recovered", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
 

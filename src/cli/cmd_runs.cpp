@@ -1,10 +1,13 @@
 // cargoslip runs DB: what a run database holds, one line per run (or --json): who asked for it,
 // the parameters and seed, the outcome and the angles. A calibration or grid that spans days can
-// be followed, and its evidence shown, before it finishes. Reads the file only (never writes).
+// be followed, and its evidence shown, before it finishes. Reads the file only (never writes it);
+// --export OUT writes the listed runs to a new database, e.g. one calibration's own runs, so that
+// it can be replayed exactly after others have added theirs (a surrogate fits every run there).
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <set>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -15,12 +18,15 @@
 CS_REGISTER_COMMAND(75, ([](CLI::App& app) {
   auto* sub = app.add_subcommand("runs", "List the runs in a run database (calibrate and grid share one)");
   struct Opts {
-    std::string db, origin;
+    std::string db, origin, export_to;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   sub->add_option("DB", o->db, "run database (HDF5), e.g. runs/rig-default.h5")->required();
   sub->add_option("--origin", o->origin, "only the runs whose origin starts with this (e.g. grid, calibrate:)");
+  sub->add_option("--export", o->export_to,
+                  "write the listed runs to this new run database (refused if it exists), e.g. one calibration's "
+                  "own runs (--origin calibrate:HASH) to replay it exactly");
   sub->add_flag("--json", o->json, "print one JSON object");
   sub->callback([o] {
     namespace fs = std::filesystem;
@@ -28,6 +34,21 @@ CS_REGISTER_COMMAND(75, ([](CLI::App& app) {
     std::vector<cs::calib::EvalRecord> recs;
     for (auto& r : cs::calib::RunDatabase::load_file(o->db))
       if (r.origin.rfind(o->origin, 0) == 0) recs.push_back(std::move(r));
+    if (!o->export_to.empty()) {  // a new file only, written whole to a temporary name and renamed
+      const fs::path out = o->export_to;
+      cs::require(!fs::exists(out), "--export", o->export_to, "exists: choose a new file");
+      cs::require(out.parent_path().empty() || fs::is_directory(out.parent_path()), "--export", o->export_to,
+                  "no such directory");
+      const fs::path tmp = out.string() + ".tmp." + std::to_string(::getpid());
+      try {
+        cs::calib::RunDatabase::save_file(tmp, recs);
+      } catch (...) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw;
+      }
+      fs::rename(tmp, out);
+    }
     if (o->json) {
       nlohmann::json runs = nlohmann::json::array();
       for (const auto& r : recs) {
@@ -41,7 +62,9 @@ CS_REGISTER_COMMAND(75, ([](CLI::App& app) {
         run.update(cs::calib::result_to_json(r.result));  // status, message, values, not_measurable, wall_seconds
         runs.push_back(std::move(run));
       }
-      std::cout << nlohmann::json{{"database", o->db}, {"count", recs.size()}, {"runs", runs}}.dump(2) << std::endl;
+      nlohmann::json j{{"database", o->db}, {"count", recs.size()}, {"runs", runs}};
+      j["exported_to"] = o->export_to.empty() ? nlohmann::json(nullptr) : nlohmann::json(o->export_to);
+      std::cout << j.dump(2) << std::endl;
       return;
     }
     // A table: the parameters and values that occur, in name order.
@@ -71,7 +94,8 @@ CS_REGISTER_COMMAND(75, ([](CLI::App& app) {
       std::printf(" %9.1f\n", r.result.wall_seconds);
     }
     std::fflush(stdout);  // the table first, then the count (stderr is unbuffered)
-    std::fprintf(stderr, "%zu runs in %s%s\n", recs.size(), o->db.c_str(),
-                 o->origin.empty() ? "" : (" with origin " + o->origin + "*").c_str());
+    std::fprintf(stderr, "%zu runs in %s%s%s\n", recs.size(), o->db.c_str(),
+                 o->origin.empty() ? "" : (" with origin " + o->origin + "*").c_str(),
+                 o->export_to.empty() ? "" : (", written to " + o->export_to).c_str());
   });
 }));

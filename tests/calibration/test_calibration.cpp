@@ -332,6 +332,32 @@ TEST(Calibrate, ReplayDoesNotDependOnTheDatabaseOrder) {
     EXPECT_EQ(again.verification->quantities[k].replicate_scatter, first.verification->quantities[k].replicate_scatter);
 }
 
+// The surrogate fits every run of the database, so a calibration replayed after another has added
+// runs is a different calibration; replayed on a database of its own runs only (what
+// `cargoslip runs --origin calibrate:HASH --export` writes) it is the same one, running nothing.
+TEST(Calibrate, ACalibrationsOwnRunsReplayItAfterAnotherHasAddedRuns) {
+  SyntheticRigEvaluator ev(SyntheticConfig::parse("noise=0.3"));
+  const auto truth = std::map<std::string, double>{{"mu_s", 0.5}, {"mu_r", 0.7}};
+  const auto m = measured_from(ev.mean(truth), 0.3, truth);
+  const CalibrationOptions a = synthetic_options(20, 2, 5);
+  RunDatabase db;
+  const auto first = calibrate(m, ev, db, a);
+  std::set<std::string> origins;
+  for (auto& r : db.all()) origins.insert(r.origin);
+  ASSERT_EQ(origins.size(), 1u);  // the search's and the verification's runs share the origin
+  const std::string own = *origins.begin();
+  calibrate(m, ev, db, synthetic_options(20, 0, 5, {"alpha1", "beta1"}));  // another calibration's runs
+  RunDatabase mine;
+  for (auto& r : db.all())
+    if (r.origin == own) mine.append(r);
+  const auto exact = calibrate(m, ev, mine, a);
+  EXPECT_EQ(exact.new_evaluations, 0);
+  EXPECT_EQ(exact.recovered, first.recovered);
+  EXPECT_EQ(exact.region.half_width95, first.region.half_width95);
+  const auto informed = calibrate(m, ev, db, a);  // sees the other's runs too
+  EXPECT_TRUE(informed.new_evaluations > 0 || informed.recovered != first.recovered);
+}
+
 // The reported 95% interval is the union of the linearised ellipse's and the 95% likelihood
 // region's of a global surrogate over every run (the ellipse alone can claim a precision a
 // curved or flat response does not support); the truth test takes either region.
@@ -378,6 +404,87 @@ TEST(Identifiability, ValleyWarningSaysWhyItFires) {
   const std::string w2 = warning(narrow_valley);
   EXPECT_NE(w2.find("a long valley (axis ratio 40.0 >= 10)"), std::string::npos) << w2;
   EXPECT_NE(w2.find("(+0.71 mu_s -0.71 mu_r)"), std::string::npos) << w2;
+}
+
+// chi2(p) = (p - c)^T C^-1 (p - c): its 95% likelihood region is the ellipse of C, so each
+// interval is c_j +- sqrt(chi2_{2,0.95} C_jj) and the principal axis C's leading eigenvector.
+TEST(Identifiability, LikelihoodRegionOfAQuadraticIsItsEllipse) {
+  const Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
+  const Eigen::Vector2d u(std::sqrt(0.5), -std::sqrt(0.5)), v(std::sqrt(0.5), std::sqrt(0.5));
+  const Eigen::Matrix2d C = 0.01 * u * u.transpose() + 4e-4 * v * v.transpose();  // sd 0.1 along u, 0.02 across
+  const Eigen::Matrix2d A = C.inverse();
+  auto quadratic = [&](Eigen::Vector2d c) {
+    return [A, c](const std::vector<double>& p) {
+      const Eigen::Vector2d d(p[0] - c[0], p[1] - c[1]);
+      return d.dot(A * d);
+    };
+  };
+  const double step = 1.15 / 120;  // the default grid: 121 points per parameter
+  for (double inflation : {1.0, 0.5, 2.0}) {  // below 1 counts as 1
+    const Eigen::Vector2d c(0.6, 0.5);
+    auto l = likelihood_region(box, quadratic(c), {0.6, 0.5}, inflation);
+    ASSERT_TRUE(l);
+    EXPECT_EQ(l->per_axis, 121);
+    EXPECT_EQ(l->points.size(), 121u * 121u);
+    EXPECT_NEAR(l->chi2_min, 0.0, 1e-12);  // chi2(best) at the centre itself
+    const double q = std::max(1.0, inflation) * chi2_95(2);
+    EXPECT_NEAR(l->threshold, q, 1e-12);
+    for (int j = 0; j < 2; ++j) {
+      const double h = std::sqrt(q * C(j, j));
+      EXPECT_NEAR(l->interval[j].first, c[j] - h, step) << j << " inflation " << inflation;
+      EXPECT_NEAR(l->interval[j].second, c[j] + h, step) << j << " inflation " << inflation;
+    }
+    ASSERT_EQ(l->axis.size(), 2u);
+    EXPECT_NEAR(l->axis[0], u[0], 0.01);  // first component >= 0
+    EXPECT_NEAR(l->axis[1], u[1], 0.01);
+    EXPECT_NEAR(l->extent, 2 * std::sqrt(q * 0.01), 2 * step);
+    long inside = 0;
+    for (std::size_t i = 0; i < l->points.size(); ++i) inside += l->inside(l->chi2[i]);
+    EXPECT_NEAR(inside * step * step, M_PI * q * std::sqrt(C.determinant()), 0.05 * M_PI * q * std::sqrt(C.determinant()));
+  }
+  {  // at a bound the interval is clipped to it, and chi2_min is the grid's least value when best is worse
+    auto l = likelihood_region(box, quadratic({0.1, 0.5}), {0.9, 0.9}, 1.0);
+    ASSERT_TRUE(l);
+    EXPECT_DOUBLE_EQ(l->interval[0].first, 0.05);
+    EXPECT_LT(l->chi2_min, 0.05);
+  }
+  auto nowhere = likelihood_region(box, [](const std::vector<double>&) { return NAN; }, {0.5, 0.5}, 1.0);
+  EXPECT_FALSE(nowhere);  // no finite chi2: no region, rather than one that covers nothing
+  Box four{{"a", "b", "c", "d"}, {0, 0, 0, 0}, {1, 1, 1, 1}};
+  EXPECT_FALSE(likelihood_region(four, [](const std::vector<double>&) { return 0.0; }, {0, 0, 0, 0}, 1.0));
+}
+
+TEST(Identifiability, ALikelihoodRegionWiderThanTheEllipseWidensTheReport) {
+  const Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
+  Eigen::Matrix2d tight;
+  tight << 1e-4, 0, 0, 1e-4;  // 95% half widths 0.0196: both identifiable, no valley
+  RegionReport r = analyse_region(box, {0.6, 0.6}, tight, 0.10, 10.0);
+  ASSERT_TRUE(r.identifiable[0] && r.identifiable[1]);
+  ASSERT_FALSE(r.valley);
+  // a likelihood region long along mu_r only: mu_s stays determined, mu_r does not
+  auto l = likelihood_region(box, [](const std::vector<double>& p) {
+    return std::pow((p[0] - 0.6) / 0.01, 2) + std::pow((p[1] - 0.6) / 0.2, 2);
+  }, {0.6, 0.6}, 1.0);
+  ASSERT_TRUE(l);
+  const std::size_t before = r.warnings.size();
+  widen_by_likelihood_region(r, box, *l, "a test surface", 0.10);
+  EXPECT_TRUE(r.identifiable[0]);
+  EXPECT_FALSE(r.identifiable[1]);
+  EXPECT_DOUBLE_EQ(r.interval95[1].first, std::min(0.6 - 0.0196, l->interval[1].first));
+  EXPECT_DOUBLE_EQ(r.interval95[1].second, l->interval[1].second);
+  EXPECT_LT(r.interval95[1].first, 0.2);
+  EXPECT_EQ(r.decimals[0], 2);  // half width 0.0196
+  EXPECT_EQ(r.decimals[1], 1);  // half width ~0.49
+  ASSERT_TRUE(r.valley);
+  EXPECT_NEAR(std::abs(r.valley->direction[1]), 1.0, 1e-3);
+  std::string all;
+  for (std::size_t k = before; k < r.warnings.size(); ++k) all += r.warnings[k] + "\n";
+  EXPECT_NE(all.find("mu_r: the linearised 95% interval"), std::string::npos) << all;
+  EXPECT_NE(all.find("likelihood region of a test surface"), std::string::npos) << all;
+  EXPECT_NE(all.find("mu_r is not identifiable"), std::string::npos) << all;
+  EXPECT_NE(all.find("valley: the 95% likelihood region"), std::string::npos) << all;
+  for (std::size_t k = before; k < r.warnings.size(); ++k)
+    EXPECT_NE(r.warnings[k].rfind("mu_s", 0), 0u) << r.warnings[k];  // nothing said against mu_s
 }
 
 TEST(Identifiability, RoundingFollowsTheInterval) {

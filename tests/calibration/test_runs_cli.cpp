@@ -1,5 +1,6 @@
 // cargoslip calibration tests: `cargoslip runs DB` lists what a run database holds (as JSON with
-// --json), filters by origin, and refuses a missing file with a clear error and exit status 2.
+// --json), filters by origin, exports what it lists to a new database, and refuses a missing file
+// (or an export over an existing one) with a clear error and exit status 2.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -68,6 +69,24 @@ TEST(RunsCli, ListsTheDatabaseAsJsonAndFiltersByOrigin) {
   const Output cal = run_cli("runs " + db.string() + " --origin calibrate: --json");
   ASSERT_EQ(cal.status, 0) << cal.out;
   EXPECT_EQ(nlohmann::json::parse(cal.out).at("count"), 2);
+
+  // --export: the listed runs in a new database, and never over an existing file
+  const fs::path own = dir / "own.h5";
+  const Output ex = run_cli("runs " + db.string() + " --origin calibrate: --export " + own.string() + " --json");
+  ASSERT_EQ(ex.status, 0) << ex.out;
+  EXPECT_EQ(nlohmann::json::parse(ex.out).at("exported_to"), own.string());
+  const auto back = RunDatabase::load_file(own);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].origin, "calibrate:abc");
+  EXPECT_DOUBLE_EQ(back[1].params.at("mu_s"), 0.5);
+  EXPECT_EQ(back[1].seed, 102u);
+  EXPECT_DOUBLE_EQ(back[1].result.values.at("beta1"), 38.25);
+  const auto size = fs::file_size(own);
+  const Output again = run_cli("runs " + db.string() + " --export " + own.string());
+  EXPECT_EQ(again.status, 2) << again.out;
+  EXPECT_NE(again.out.find("--export = " + own.string()), std::string::npos) << again.out;
+  EXPECT_EQ(fs::file_size(own), size);
+  EXPECT_EQ(RunDatabase::load_file(own).size(), 2u);
 
   const Output table = run_cli("runs " + db.string());
   ASSERT_EQ(table.status, 0) << table.out;

@@ -17,8 +17,16 @@ BIN=${CARGOSLIP_BIN:-build/cargoslip}
 #    whether they narrow the region: it reuses every run of the first and adds what it asks for.
 common=(--experiment experiments/rig.toml --seed 101 --jobs "${JOBS:-1}" --threads "${THREADS:-1}"
         --db "${DB:-results/calibration/rig-default.h5}")
-"$BIN" calibrate experiments/measured/rig-default.toml "${common[@]}" --targets alpha1,alpha2,beta1,beta2 \
-  --budget "${BUDGET:-30}" --out results/calibration/rig-default/result-angles || exit
+# Stage 1 is not replayed once its result is there: the surrogate fits every run of the database, so
+# a replay after stage 2 has added runs is a different (better informed) calibration that would
+# spend its own budget on new DEM runs and overwrite the acceptance's result. REDO_ANGLES=1 forces
+# it; to reproduce result-angles/ exactly, run stage 1 on a database holding only its own runs.
+if [[ ! -f results/calibration/rig-default/result-angles/calibration.json || "${REDO_ANGLES:-0}" == 1 ]]; then
+  "$BIN" calibrate experiments/measured/rig-default.toml "${common[@]}" --targets alpha1,alpha2,beta1,beta2 \
+    --budget "${BUDGET:-30}" --out results/calibration/rig-default/result-angles || exit
+else
+  echo "stage 1 (four angles): done, results/calibration/rig-default/result-angles/ kept (REDO_ANGLES=1 reruns it)"
+fi
 "$BIN" calibrate experiments/measured/rig-default.toml "${common[@]}" \
   --budget "${BUDGET_EXTRAS:-15}" --out results/calibration/rig-default/result-angles+extras || exit
 # 3. Both 95% regions on one plot: do the extra targets narrow it?
