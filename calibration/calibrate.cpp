@@ -795,7 +795,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
     json li;
     for (std::size_t jj = 0; jj < box.size(); ++jj) li[box.names[jj]] = {lr->interval[jj].first, lr->interval[jj].second};
     j["likelihood_region95"] = {{"interval95", li}, {"chi2_min", lr->chi2_min}, {"threshold", lr->threshold},
-                                {"runs", gs->runs}, {"degrees", gs->degrees},
+                                {"runs", gs->runs}, {"degrees", gs->degrees}, {"box_fraction", lr->box_fraction()},
                                 {"rule", "global surrogate over every run of the search; chi2 <= chi2_min + "
                                          "max(1, chi2/dof) * chi2_{n,0.95} on a grid over the bounds"}};
   } else {

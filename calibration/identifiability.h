@@ -69,6 +69,13 @@ struct LikelihoodRegion {
   std::vector<std::vector<double>> points;   // the grid, the first parameter fastest
   std::vector<double> chi2;                  // chi2 at each point
   bool inside(double chi2_value) const { return chi2_value <= threshold; }
+  /// The share of the grid's points inside: the region's size as a fraction of the bounds' box
+  /// (length, area or volume), one number to compare calibrations with different targets by.
+  double box_fraction() const {
+    long k = 0;
+    for (double c : chi2) k += inside(c);
+    return chi2.empty() ? 0.0 : static_cast<double>(k) / chi2.size();
+  }
 };
 
 /// Grid points per parameter by default: 401 (one parameter), 121 (two), 41 (three); 0 beyond

@@ -188,7 +188,9 @@ def regions(out, dirs):
             os.path.basename(os.path.normpath(d)), "+".join(j["targets"]) if len(j["targets"]) <= 4 else
             "%d targets" % len(j["targets"]), j["evaluations"], free[0], w[0], free[1], w[1])
         ax.plot([fnum(r[free[0]]) for r in rr], [fnum(r[free[1]]) for r in rr], c + "-", label=label)
-        draw_likelihood(ax, d, j, free, c, "  its likelihood region (global surrogate)")
+        lr = j.get("likelihood_region95") or {}
+        draw_likelihood(ax, d, j, free, c, "  its likelihood region (global surrogate)" +
+                        (", %.0f%% of the bounds" % (100 * lr["box_fraction"]) if "box_fraction" in lr else ""))
         rec = j["recovered_unrounded"]
         ax.plot(rec[free[0]], rec[free[1]], c + "+", ms=12)
     ax.scatter([p[0] for p in seen], [p[1] for p in seen], s=10, c="gray", label="runs", zorder=0)

@@ -441,6 +441,7 @@ TEST(Identifiability, LikelihoodRegionOfAQuadraticIsItsEllipse) {
     long inside = 0;
     for (std::size_t i = 0; i < l->points.size(); ++i) inside += l->inside(l->chi2[i]);
     EXPECT_NEAR(inside * step * step, M_PI * q * std::sqrt(C.determinant()), 0.05 * M_PI * q * std::sqrt(C.determinant()));
+    EXPECT_DOUBLE_EQ(l->box_fraction(), static_cast<double>(inside) / (121 * 121));
   }
   {  // at a bound the interval is clipped to it, and chi2_min is the grid's least value when best is worse
     auto l = likelihood_region(box, quadratic({0.1, 0.5}), {0.9, 0.9}, 1.0);
