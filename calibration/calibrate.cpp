@@ -206,16 +206,12 @@ struct Calibrator {
       // starts: the centre and the best points of a coarse scan of the surrogate
       std::vector<std::vector<double>> starts = {center};
       std::vector<std::pair<double, std::vector<double>>> scan;
-      int per_axis = n <= 2 ? 21 : n == 3 ? 9 : 5;
-      std::vector<int> idx(n, 0);
-      while (true) {
+      const int per_axis = n <= 2 ? 21 : n == 3 ? 9 : 5;
+      for_each_grid_index(n, per_axis, [&](const std::vector<int>& idx) {
         std::vector<double> q(n);
         for (std::size_t j = 0; j < n; ++j) q[j] = box.from_unit(j, -1.0 + 2.0 * idx[j] / (per_axis - 1));
         scan.push_back({surrogate_chi2(prob, q), q});
-        std::size_t j = 0;
-        while (j < n && ++idx[j] == per_axis) idx[j++] = 0;
-        if (j == n) break;
-      }
+      });
       std::sort(scan.begin(), scan.end(), [](auto& x, auto& y) { return x.first < y.first; });
       for (std::size_t i = 0; i < std::min<std::size_t>(3, scan.size()); ++i) starts.push_back(scan[i].second);
       a.sol = solve_inverse(prob, starts);
@@ -261,15 +257,11 @@ struct Calibrator {
     std::vector<std::vector<double>> d;
     std::vector<double> levels = {-0.8, 0.0, 0.8};
     if (n <= 3) {
-      std::vector<int> idx(n, 0);
-      while (true) {
+      for_each_grid_index(n, 3, [&](const std::vector<int>& idx) {
         std::vector<double> x(n);
         for (std::size_t j = 0; j < n; ++j) x[j] = snap(box.from_unit(j, levels[idx[j]]), box.lo[j], box.hi[j]);
         d.push_back(x);
-        std::size_t j = 0;
-        while (j < n && ++idx[j] == 3) idx[j++] = 0;
-        if (j == n) break;
-      }
+      });
       // centre first (the scatter replicates go there)
       std::stable_partition(d.begin(), d.end(), [&](auto& x) {
         for (std::size_t j = 0; j < n; ++j)

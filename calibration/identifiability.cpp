@@ -135,16 +135,12 @@ std::optional<LikelihoodRegion> likelihood_region(const Box& box,
   if (n == 0 || per_axis < 2) return std::nullopt;
   LikelihoodRegion L;
   L.per_axis = per_axis;
-  std::vector<int> idx(n, 0);
-  while (true) {  // the grid, first parameter fastest
+  for_each_grid_index(n, per_axis, [&](const std::vector<int>& idx) {  // first parameter fastest
     std::vector<double> q(n);
     for (std::size_t j = 0; j < n; ++j) q[j] = box.lo[j] + (box.hi[j] - box.lo[j]) * idx[j] / (per_axis - 1);
     L.chi2.push_back(chi2(q));
     L.points.push_back(q);
-    std::size_t j = 0;
-    while (j < n && ++idx[j] == per_axis) idx[j++] = 0;
-    if (j == n) break;
-  }
+  });
   L.chi2_min = std::min(*std::min_element(L.chi2.begin(), L.chi2.end()), chi2(best));
   L.threshold = L.chi2_min + std::max(1.0, inflation) * chi2_95(n);
   L.interval.assign(n, {INFINITY, -INFINITY});
