@@ -10,8 +10,18 @@ function(cs_library name dir)
 endfunction()
 
 cs_library(cs_common common nlohmann_json::nlohmann_json)
+# cs::version(): the project version and the git commit, found again at every build (a target
+# that always runs; its output file changes only when the commit or the dirty state does).
+set(CS_BUILD_INFO ${CMAKE_BINARY_DIR}/generated/cs_build_info.cpp)
+add_custom_target(cs_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CS_BUILD_INFO} -DVERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${CS_BUILD_INFO}
+  COMMENT "cargoslip version from git"
+  VERBATIM)
+target_sources(cs_common PRIVATE ${CS_BUILD_INFO})
+add_dependencies(cs_common cs_build_info)
 target_compile_definitions(cs_common PUBLIC
-  CARGOSLIP_VERSION="${PROJECT_VERSION}"
   CARGOSLIP_SCRIPTS_DIR="${CARGOSLIP_SCRIPTS_DIR}"
   CARGOSLIP_SOURCE_DIR="${CARGOSLIP_SOURCE_DIR}")
 cs_library(cs_dem dem cs_common Eigen3::Eigen OpenMP::OpenMP_CXX)

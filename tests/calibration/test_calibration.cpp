@@ -14,6 +14,7 @@
 #include "calibration/grid.h"
 #include "calibration/synthetic_evaluator.h"
 #include "common/error.h"
+#include "common/version.h"
 #include "recovery.h"
 
 using namespace cs::calib;
@@ -577,6 +578,8 @@ TEST(Runner, CacheHitsCountDistinctRunsNotMadeHere) {
   EXPECT_EQ(r.new_evaluations(), 1);  // b
   EXPECT_EQ(r.cache_hits(), 1);       // a, made by the first runner
   EXPECT_EQ(ev.calls(), 2);
+  for (auto& rec : RunDatabase::load_file(d / "runs.h5"))  // each record names the build that made it
+    EXPECT_EQ(rec.code_version, cs::version());
   fs::remove_all(d);
 }
 

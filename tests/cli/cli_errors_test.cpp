@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <regex>
 #include <string>
 #include <unistd.h>
 
@@ -40,6 +41,15 @@ TEST(CliErrors, GoodDemoSucceedsAndReportsRestitution) {
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["restitution_measured"].get<double>(), 0.5, 0.01) << r.out;
   EXPECT_NEAR(j["resting_overlap_m"].get<double>() / j["hertz_overlap_m"].get<double>(), 1.0, 0.01) << r.out;
+}
+
+// --version names the commit the binary was built from (the run databases and summaries carry
+// the same string), with ".dirty" where its code differed from that commit.
+TEST(CliErrors, VersionNamesTheCommit) {
+  const CmdResult r = run("--version");
+  EXPECT_EQ(r.status, 0);
+  EXPECT_TRUE(std::regex_search(r.out, std::regex(R"(^cargoslip \d+\.\d+\.\d+\+(g[0-9a-f]{12}(\.dirty)?|unknown)\s*$)")))
+      << r.out;
 }
 
 TEST(CliErrors, HelpListsTheSubcommands) {
