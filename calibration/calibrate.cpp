@@ -49,7 +49,8 @@ struct Calibrator {
   Calibrator(const MeasuredAngles& m_, Evaluator& ev_, RunDatabase& db_, const CalibrationOptions& o_, Box b,
              Objective ob, std::string orig)
       : m(m_), ev(ev_), db(db_), o(o_), box(std::move(b)), obj(std::move(ob)),
-        runner(ev_, db_, RunnerOptions{o_.jobs, o_.threads, o_.budget, orig, o_.verbose}), origin(orig) {}
+        runner(ev_, db_, RunnerOptions{o_.jobs, o_.threads, o_.budget, orig, o_.verbose, o_.from_database}),
+        origin(orig) {}
 
   std::vector<double> x_of(const std::map<std::string, double>& p) const {
     std::vector<double> x;
@@ -621,11 +622,17 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   if (o.budget >= 0) search.budget = o.budget - o.verify;  // (negative: unlimited)
   Calibrator c(m, ev, db, search, box, obj, origin);
   auto a = o.method == "nlopt" ? c.run_nlopt() : c.run_surrogate();
-  if (a.sol.p.empty()) throw std::runtime_error("calibration: too few successful runs to fit a surrogate");
+  if (a.sol.p.empty())
+    throw std::runtime_error(o.from_database
+                                 ? "calibration --from-database: the database holds too few of this calibration's runs "
+                                   "to fit a surrogate (" + std::to_string(c.runner.missing()) + " asked for are not there)"
+                                 : "calibration: too few successful runs to fit a surrogate");
+  const long missing_in_search = c.runner.missing();
   std::optional<Verification> verification;
   if (o.verify > 0) {
     c.runner.set_budget(o.budget);
     verification = c.verify(a.sol.p, o.verify, a.surf);
+    if (o.from_database && c.runner.missing() - missing_in_search >= o.verify) verification.reset();  // none there yet
   }
 
   CalibrationResult r;
@@ -668,6 +675,14 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   if (lr)
     widen_by_likelihood_region(r.region, box, *lr, "a global surrogate over all " + std::to_string(gs->runs) + " runs",
                                o.identifiable_fraction);
+  if (o.from_database && c.runner.missing() > 0) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "interim: --from-database ran nothing, and %ld runs this calibration asks for (%ld of its search, "
+                  "%ld of its verification) are not in the database yet: this is where it stands, not its answer",
+                  c.runner.missing(), missing_in_search, c.runner.missing() - missing_in_search);
+    r.region.warnings.push_back(buf);
+  }
   r.simulated_at_best = a.pred;
   r.simulated_se = a.pred_sigma;
   for (auto& sf : a.surf) r.surrogate_residual_sd.push_back(sf.rms());
@@ -783,6 +798,11 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
     j["verification"] = nullptr;
   }
   j["warnings"] = r.region.warnings;
+  if (o.from_database) {  // (only then: a calibration that ran keeps its calibration.json as it was)
+    j["from_database"] = {{"missing_runs", c.runner.missing()}, {"missing_search_runs", missing_in_search},
+                          {"missing_verification_runs", c.runner.missing() - missing_in_search}};
+    j["interim"] = c.runner.missing() > 0;
+  }
   if (lr) {
     json li;
     for (std::size_t jj = 0; jj < box.size(); ++jj) li[box.names[jj]] = {lr->interval[jj].first, lr->interval[jj].second};

@@ -39,6 +39,10 @@ struct CalibrationOptions {
   bool verbose = false;
   std::string experiment;    // the experiment file the runs use, for the outputs (empty: the measured file's)
   int verify = 0;            // DEM runs at the recovered set after the search (fresh seeds), out of the budget
+  // Runs nothing: replays the calibration on what the database holds and reports where it stands
+  // (calibration.json "from_database": the runs it asked for that are not there yet; "interim"
+  // when there are any). For a calibration that spans days, looked at on the way.
+  bool from_database = false;
 };
 
 /// The DEM check of a calibration's answer: runs at the recovered set with seeds the search did

@@ -59,6 +59,17 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
       todo.push_back(i);
     }
   }
+  if (opt_.offline && !todo.empty()) {  // runs nothing: what is not there stays empty
+    // Missing: what the budget would have let run (a finished calibration's last batch, cut short
+    // by its budget, misses nothing).
+    const long room = opt_.budget < 0 ? static_cast<long>(todo.size()) : std::max(0L, opt_.budget - spent_.load());
+    const long m = std::min(room, static_cast<long>(todo.size()));
+    if (m > 0) {
+      missing_ += m;
+      offline_stopped_ = true;
+    }
+    todo.clear();
+  }
   // Runs of an earlier process of this calibration met so far (read here, before any worker runs).
   const long earlier = spent_.load() - new_.load();
   std::atomic<std::size_t> next{0};

@@ -21,6 +21,10 @@ struct RunnerOptions {
   long budget = -1;    // new evaluations allowed (-1: unlimited)
   std::string origin;  // recorded with each new run
   bool verbose = false;
+  // Nothing runs (`--from-database`): a request not in the database is left empty, counted in
+  // missing() where the budget would have let it run, and ends the budget, so a search stops
+  // where the database stops.
+  bool offline = false;
 };
 
 struct RunOutcome {
@@ -44,7 +48,9 @@ class Runner {
   /// So a resumed calibration spends its budget as the uninterrupted one would have, and ends
   /// where it would have ended.
   long spent() const { return spent_.load(); }
-  bool budget_left() const { return opt_.budget < 0 || spent_.load() < opt_.budget; }
+  bool budget_left() const { return !offline_stopped_.load() && (opt_.budget < 0 || spent_.load() < opt_.budget); }
+  /// Offline: the requests that were not in the database (each counted once per request).
+  long missing() const { return missing_.load(); }
   void set_budget(long b) { opt_.budget = b; }
   Evaluator& evaluator() { return ev_; }
   RunDatabase& database() { return db_; }
@@ -54,7 +60,8 @@ class Runner {
   Evaluator& ev_;
   RunDatabase& db_;
   RunnerOptions opt_;
-  std::atomic<long> new_{0}, hits_{0}, spent_{0};
+  std::atomic<long> new_{0}, hits_{0}, spent_{0}, missing_{0};
+  std::atomic<bool> offline_stopped_{false};
   // Keys already counted in spent_ (so a run met again later is not counted twice).
   std::set<std::string> counted_;
   std::set<std::string> hit_keys_;  // keys counted in hits_ or made here, under counted_mu_

@@ -1,6 +1,7 @@
 // cargoslip calibrate MEASURED: fit the free DEM parameters (default mu_s, mu_r) to measured
 // angles (surrogate/Ceres or NLopt), with a 95% region, identifiability and a material file.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "calibration/calibrate.h"
@@ -20,7 +21,7 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
     int replicates = 0, jobs = 1, threads = 1, np = 1, verify = 2;
     std::string engine = "cargoslip";
     std::uint64_t seed = 1;
-    bool json = false;
+    bool json = false, from_database = false;
     cs::cli::RigRunFlags rig;
   };
   auto o = std::make_shared<Opts>();
@@ -47,6 +48,9 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
   sub->add_option("--jobs", o->jobs, "evaluations at once");
   sub->add_option("--threads", o->threads, "threads per evaluation");
   o->rig.add_to(sub);
+  sub->add_flag("--from-database", o->from_database,
+                "run nothing: replay the calibration on what --db holds and write where it stands (an interim "
+                "result, said so in calibration.json, while runs it asks for are missing)");
   sub->add_flag("--json", o->json, "print calibration.json on stdout");
   sub->add_option("--engine", o->engine, "cargoslip (default) or liggghts (each run: mpirun -np N liggghts)");
   sub->add_option("--np", o->np, "MPI ranks of each LIGGGHTS run (with --engine liggghts)");
@@ -81,6 +85,8 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
     std::string exp = o->experiment.empty() ? m.experiment_path.string() : o->experiment;
     c.experiment = exp;
     c.verify = o->verify;
+    c.from_database = o->from_database;
+    if (o->from_database) cs::require(std::filesystem::exists(o->db), "--db", o->db, "no such run database");
     cs::require(o->engine == "cargoslip" || o->engine == "liggghts", "--engine", o->engine, "known: cargoslip, liggghts");
     auto ev = o->engine == "liggghts" ? cs::liggghts::make_liggghts_evaluator(exp, o->np) : make_evaluator(exp, o->threads);
     o->rig.apply(*ev, o->db);
@@ -101,9 +107,12 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
       std::cout << r.json.dump(2) << std::endl;
       return;
     }
-    std::fprintf(stderr, "calibration (%s): %zu evaluations (%ld new, %ld from the database), %.1f s\n",
+    std::fprintf(stderr, "calibration (%s): %zu evaluations (%ld new, %ld from the database), %.1f s%s\n",
                  r.json["method"].get<std::string>().c_str(), r.runs.size(), r.new_evaluations, r.cache_hits,
-                 r.wall_seconds);
+                 r.wall_seconds,
+                 r.json.value("interim", false)
+                     ? (": INTERIM, " + r.json["from_database"]["missing_runs"].dump() + " runs it asks for not in the database yet").c_str()
+                     : "");
     {
       const auto& f = r.json["runs_in_fit"];
       if (f["other_origins"].empty())

@@ -359,6 +359,50 @@ TEST(Calibrate, ACalibrationsOwnRunsReplayItAfterAnotherHasAddedRuns) {
   EXPECT_TRUE(informed.new_evaluations > 0 || informed.recovered != first.recovered);
 }
 
+// --from-database runs nothing: on the whole database of a finished calibration it is that
+// calibration (same answer, its verification found); on part of it, it stops where the database
+// stops and says the result is interim, and how many runs are missing.
+TEST(Calibrate, FromDatabaseRunsNothingAndSaysWhereItStands) {
+  SyntheticRigEvaluator ev(SyntheticConfig::parse("noise=0.3"));
+  const auto truth = std::map<std::string, double>{{"mu_s", 0.5}, {"mu_r", 0.7}};
+  const auto m = measured_from(ev.mean(truth), 0.3, truth);
+  CalibrationOptions o = synthetic_options(20, 2, 5);
+  RunDatabase db;
+  const auto done = calibrate(m, ev, db, o);
+  ASSERT_TRUE(done.verification);
+  EXPECT_FALSE(done.json.contains("interim"));  // a calibration that ran says nothing of it
+  o.from_database = true;
+  const long calls = ev.calls();
+  const auto whole = calibrate(m, ev, db, o);
+  EXPECT_EQ(ev.calls(), calls);
+  EXPECT_EQ(whole.new_evaluations, 0);
+  EXPECT_EQ(whole.recovered, done.recovered);
+  EXPECT_FALSE(whole.json["interim"].get<bool>());
+  EXPECT_EQ(whole.json["from_database"]["missing_runs"].get<long>(), 0);
+  ASSERT_TRUE(whole.verification);
+  EXPECT_EQ(whole.verification->params, done.verification->params);
+
+  auto recs = db.all();
+  ASSERT_GT(recs.size(), 14u);
+  RunDatabase part;  // the design and the first rounds only
+  for (std::size_t k = 0; k < 12; ++k) part.append(recs[k]);
+  const auto interim = calibrate(m, ev, part, o);
+  EXPECT_EQ(ev.calls(), calls);
+  EXPECT_EQ(part.size(), 12u);
+  EXPECT_EQ(interim.new_evaluations, 0);
+  EXPECT_TRUE(interim.json["interim"].get<bool>());
+  const long missing = interim.json["from_database"]["missing_runs"].get<long>();
+  EXPECT_GT(missing, 0);
+  EXPECT_EQ(interim.json["from_database"]["missing_verification_runs"].get<long>(), 2);
+  EXPECT_FALSE(interim.verification);  // none of its verification runs is there yet
+  EXPECT_TRUE(interim.json["verification"].is_null());
+  bool said = false;
+  for (auto& w : interim.region.warnings) said = said || w.rfind("interim: --from-database ran nothing", 0) == 0;
+  EXPECT_TRUE(said);
+  RunDatabase empty;
+  EXPECT_THROW(calibrate(m, ev, empty, o), std::runtime_error);  // nothing to fit: an error, not an answer
+}
+
 // The reported 95% interval is the union of the linearised ellipse's and the 95% likelihood
 // region's of a global surrogate over every run (the ellipse alone can claim a precision a
 // curved or flat response does not support); the truth test takes either region.

@@ -95,6 +95,17 @@ TEST(RunsCli, ListsTheDatabaseAsJsonAndFiltersByOrigin) {
   fs::remove_all(dir);
 }
 
+TEST(RunsCli, CalibrateFromAMissingDatabaseIsAnErrorNamingIt) {
+  const fs::path dir = fs::temp_directory_path() / ("cs_calib_fromdb_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const Output o = run_cli("calibrate " + std::string(CARGOSLIP_SOURCE_DIR) +
+                           "/experiments/measured/synthetic-demo.toml --from-database --db " + (dir / "none.h5").string() +
+                           " --out " + (dir / "out").string());
+  EXPECT_EQ(o.status, 2) << o.out;
+  EXPECT_NE(o.out.find("--db = " + (dir / "none.h5").string()), std::string::npos) << o.out;
+  EXPECT_FALSE(fs::exists(dir));  // no database, lock or output folder made
+}
+
 TEST(RunsCli, AMissingDatabaseIsAnErrorNamingIt) {
   const Output o = run_cli("runs /nonexistent/runs.h5");
   EXPECT_EQ(o.status, 2);
