@@ -143,37 +143,28 @@ std::optional<LikelihoodRegion> likelihood_region(const Box& box,
   });
   L.chi2_min = std::min(*std::min_element(L.chi2.begin(), L.chi2.end()), chi2(best));
   L.threshold = L.chi2_min + std::max(1.0, inflation) * chi2_95(n);
+  std::vector<Eigen::Map<const Eigen::VectorXd>> in;  // the inside points, in grid order
+  for (std::size_t i = 0; i < L.points.size(); ++i)
+    if (L.inside(L.chi2[i])) in.emplace_back(L.points[i].data(), n);
+  if (in.empty()) return std::nullopt;
   L.interval.assign(n, {INFINITY, -INFINITY});
-  for (std::size_t i = 0; i < L.points.size(); ++i)
-    if (L.inside(L.chi2[i]))
-      for (std::size_t j = 0; j < n; ++j) {
-        const double half = 0.5 * (box.hi[j] - box.lo[j]) / (per_axis - 1);
-        L.interval[j].first = std::min(L.interval[j].first, std::max(box.lo[j], L.points[i][j] - half));
-        L.interval[j].second = std::max(L.interval[j].second, std::min(box.hi[j], L.points[i][j] + half));
-      }
-  if (!std::isfinite(L.interval[0].first)) return std::nullopt;
-  // principal axis of the inside points (in parameter units) and the region's length along it
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
-  Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
-  long cnt = 0;
-  for (std::size_t i = 0; i < L.points.size(); ++i)
-    if (L.inside(L.chi2[i])) mean += Eigen::Map<const Eigen::VectorXd>(L.points[i].data(), n), ++cnt;
-  if (cnt > 1) {
-    mean /= cnt;
-    for (std::size_t i = 0; i < L.points.size(); ++i)
-      if (L.inside(L.chi2[i])) {
-        Eigen::VectorXd d = Eigen::Map<const Eigen::VectorXd>(L.points[i].data(), n) - mean;
-        cov += d * d.transpose();
-      }
+  for (const auto& q : in)
+    for (std::size_t j = 0; j < n; ++j) {
+      const double half = 0.5 * (box.hi[j] - box.lo[j]) / (per_axis - 1);  // half a grid step
+      L.interval[j].first = std::min(L.interval[j].first, std::max(box.lo[j], q[j] - half));
+      L.interval[j].second = std::max(L.interval[j].second, std::min(box.hi[j], q[j] + half));
+    }
+  if (in.size() > 1) {  // principal axis of the inside points (in parameter units), the length along it
+    Eigen::VectorXd mean = Eigen::VectorXd::Zero(n);
+    for (const auto& q : in) mean += q;
+    mean /= static_cast<double>(in.size());
+    Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
+    for (const auto& q : in) cov += (q - mean) * (q - mean).transpose();
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(cov);
     Eigen::VectorXd ax = es.eigenvectors().col(n - 1);
     if (ax[0] < 0) ax = -ax;
     double pmin = INFINITY, pmax = -INFINITY;
-    for (std::size_t i = 0; i < L.points.size(); ++i)
-      if (L.inside(L.chi2[i])) {
-        const double pr = Eigen::Map<const Eigen::VectorXd>(L.points[i].data(), n).dot(ax);
-        pmin = std::min(pmin, pr), pmax = std::max(pmax, pr);
-      }
+    for (const auto& q : in) pmin = std::min(pmin, q.dot(ax)), pmax = std::max(pmax, q.dot(ax));
     L.axis.assign(ax.data(), ax.data() + n);
     L.extent = pmax - pmin;
   }
