@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "common/error.h"
+#include "common/files.h"
 
 namespace cs::calib {
 namespace fs = std::filesystem;
@@ -274,10 +275,7 @@ void RunDatabase::append(EvalRecord rec) {
     if (!(have_stamp_ && stamp == stamp_ && size == size_)) merge_locked(load_file(path_));
   }
   merge_locked({std::move(rec)});
-  fs::path tmp = path_;
-  tmp += ".tmp." + std::to_string(::getpid());
-  save_file(tmp, recs_);
-  fs::rename(tmp, path_);
+  cs::write_atomically(path_, [&](const fs::path& tmp) { save_file(tmp, recs_); });
   stamp_ = fs::last_write_time(path_, ec);
   size_ = fs::file_size(path_, ec);
   have_stamp_ = !ec;

@@ -7,13 +7,13 @@
 #include <filesystem>
 #include <iostream>
 #include <set>
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
 #include "calibration/run_database.h"
 #include "cli/command.h"
 #include "common/error.h"
+#include "common/files.h"
 
 CS_REGISTER_COMMAND(75, ([](CLI::App& app) {
   auto* sub = app.add_subcommand("runs", "List the runs in a run database (calibrate and grid share one)");
@@ -39,15 +39,7 @@ CS_REGISTER_COMMAND(75, ([](CLI::App& app) {
       cs::require(!fs::exists(out), "--export", o->export_to, "exists: choose a new file");
       cs::require(out.parent_path().empty() || fs::is_directory(out.parent_path()), "--export", o->export_to,
                   "no such directory");
-      const fs::path tmp = out.string() + ".tmp." + std::to_string(::getpid());
-      try {
-        cs::calib::RunDatabase::save_file(tmp, recs);
-      } catch (...) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw;
-      }
-      fs::rename(tmp, out);
+      cs::write_atomically(out, [&](const fs::path& tmp) { cs::calib::RunDatabase::save_file(tmp, recs); });
     }
     if (o->json) {
       nlohmann::json runs = nlohmann::json::array();

@@ -9,18 +9,28 @@
 namespace cs {
 namespace fs = std::filesystem;
 
-void write_file_atomic(const fs::path& path, const std::string& text) {
+void write_atomically(const fs::path& path, const std::function<void(const fs::path& tmp)>& write) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   fs::path tmp = path;
   tmp += ".tmp." + std::to_string(::getpid());
-  {
+  try {
+    write(tmp);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    throw;
+  }
+  fs::rename(tmp, path);
+}
+
+void write_file_atomic(const fs::path& path, const std::string& text) {
+  write_atomically(path, [&](const fs::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw InputError("output " + path.string() + ": cannot be written");
     out << text;
     out.flush();
     if (!out) throw InputError("output " + path.string() + ": write failed");
-  }
-  fs::rename(tmp, path);
+  });
 }
 
 fs::path RunFolder::partial_path(const fs::path& final_path) {

@@ -7,7 +7,13 @@
 
 namespace cs {
 
-/// Write `text` to `path` atomically: a temporary file beside it, then rename.
+/// Writes `path` crash-safely: `write` fills a temporary file beside it ("<path>.tmp.<pid>"),
+/// which is renamed over `path` once `write` returns; if `write` throws, the temporary file is
+/// removed and `path` is left as it was. Parent folders are made.
+void write_atomically(const std::filesystem::path& path,
+                      const std::function<void(const std::filesystem::path& tmp)>& write);
+
+/// Write `text` to `path` atomically (write_atomically).
 void write_file_atomic(const std::filesystem::path& path, const std::string& text);
 
 /// A run folder built in "<final>.partial" and renamed to <final> by commit();

@@ -2,7 +2,6 @@
 #include "io/snapshot.h"
 
 #include <cstdio>
-#include <unistd.h>
 
 #include "common/error.h"
 #include "common/files.h"
@@ -45,11 +44,6 @@ std::size_t count_frames(hid_t file) {
   return n;
 }
 
-fs::path temp_beside(const fs::path& p) {
-  fs::path t = p;
-  t += ".tmp." + std::to_string(::getpid());
-  return t;
-}
 }  // namespace
 
 SnapshotWriter::SnapshotWriter(fs::path h5, fs::path xdmf, Mode mode, std::size_t keep_frames)
@@ -130,17 +124,10 @@ ParticleFrame read_frame(const fs::path& h5, long index) {
 
 void write_single(const fs::path& h5, const ParticleFrame& f) {
   f.validate("snapshot frame");
-  if (h5.has_parent_path()) fs::create_directories(h5.parent_path());
-  const fs::path tmp = temp_beside(h5);
-  try {
+  cs::write_atomically(h5, [&](const fs::path& tmp) {
     h5::Handle file = h5::create_file(tmp);
     write_frame_group(file, 0, f);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
-  }
-  fs::rename(tmp, h5);
+  });
 }
 
 }  // namespace cs::io

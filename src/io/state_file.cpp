@@ -6,9 +6,9 @@
 // optional /attachment (uint8 bytes: a checkpoint's sequence state, JSON).
 #include "io/state_file.h"
 
-#include <unistd.h>
 
 #include "common/error.h"
+#include "common/files.h"
 #include "io/hdf5_util.h"
 
 namespace cs::io {
@@ -21,10 +21,7 @@ constexpr std::int64_t kVersion = 1;
 }  // namespace
 
 void save_state(const fs::path& path, const EngineState& s, const std::string& attachment) {
-  if (path.has_parent_path()) fs::create_directories(path.parent_path());
-  fs::path tmp = path;
-  tmp += ".tmp." + std::to_string(::getpid());
-  try {
+  cs::write_atomically(path, [&](const fs::path& tmp) {
     h5::Handle f = h5::create_file(tmp);
     h5::write_attr(f, "cargoslip_state", kMagic);
     h5::write_attr(f, "version", kVersion);
@@ -71,12 +68,7 @@ void save_state(const fs::path& path, const EngineState& s, const std::string& a
     h5::write_uint8(f, "wall_active", wa.data(), wa.size());
     if (!attachment.empty())
       h5::write_uint8(f, "attachment", reinterpret_cast<const std::uint8_t*>(attachment.data()), attachment.size());
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw;
-  }
-  fs::rename(tmp, path);
+  });
 }
 
 bool is_state_file(const fs::path& path) {
