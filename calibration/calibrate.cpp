@@ -632,8 +632,9 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   if (o.verify > 0) {
     c.runner.set_budget(o.budget);
     verification = c.verify(a.sol.p, o.verify, a.surf);
-    if (o.from_database && c.runner.missing() - missing_in_search >= o.verify) verification.reset();  // none there yet
   }
+  const long missing_in_verification = c.runner.missing() - missing_in_search;
+  if (o.from_database && verification && missing_in_verification >= o.verify) verification.reset();  // none there yet
 
   CalibrationResult r;
   r.box = box;
@@ -675,12 +676,13 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   if (lr)
     widen_by_likelihood_region(r.region, box, *lr, "a global surrogate over all " + std::to_string(gs->runs) + " runs",
                                o.identifiable_fraction);
-  if (o.from_database && c.runner.missing() > 0) {
+  const long missing = missing_in_search + missing_in_verification;
+  if (o.from_database && missing > 0) {
     char buf[400];
     std::snprintf(buf, sizeof buf,
                   "interim: --from-database ran nothing, and %ld runs this calibration asks for (%ld of its search, "
                   "%ld of its verification) are not in the database yet: this is where it stands, not its answer",
-                  c.runner.missing(), missing_in_search, c.runner.missing() - missing_in_search);
+                  missing, missing_in_search, missing_in_verification);
     r.region.warnings.push_back(buf);
   }
   r.simulated_at_best = a.pred;
@@ -799,9 +801,9 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   }
   j["warnings"] = r.region.warnings;
   if (o.from_database) {  // (only then: a calibration that ran keeps its calibration.json as it was)
-    j["from_database"] = {{"missing_runs", c.runner.missing()}, {"missing_search_runs", missing_in_search},
-                          {"missing_verification_runs", c.runner.missing() - missing_in_search}};
-    j["interim"] = c.runner.missing() > 0;
+    j["from_database"] = {{"missing_runs", missing}, {"missing_search_runs", missing_in_search},
+                          {"missing_verification_runs", missing_in_verification}};
+    j["interim"] = missing > 0;
   }
   if (lr) {
     json li;
