@@ -647,9 +647,10 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   r.region = analyse_region(box, r.recovered, a.sol.covariance, o.identifiable_fraction, o.valley_ratio);
   // The ellipse reads the final (local) surrogate's curvature at one point; where the response is
   // curved or flat over the bounds (a plateau, a bound) it can be far narrower than what the runs
-  // support. Beside it: the 95% likelihood region of one global surrogate over every run of the
-  // search, chi2(p) <= chi2_min + inflation * chi2_{n,0.95} on a grid over the bounds. The reported
-  // interval is the union of the two, so no precision is claimed that either denies.
+  // support, or reach along a straight axis into parameters the runs fit badly (a banana-shaped
+  // valley). So where it can be found, the reported region is the 95% likelihood region of one
+  // global surrogate over every run of the search, chi2(p) <= chi2_min + inflation * chi2_{n,0.95}
+  // on a grid over the bounds; the ellipse stays beside it as the local diagnostic (ellipse95).
   struct GlobalSurface {  // the likelihood region's chi2: the global surfaces, the targets and their sigma
     InverseProblem prob;
     std::vector<int> degrees;
@@ -674,8 +675,8 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   }
   const auto& lr = r.likelihood;
   if (lr)
-    widen_by_likelihood_region(r.region, box, *lr, "a global surrogate over all " + std::to_string(gs->runs) + " runs",
-                               o.identifiable_fraction);
+    report_likelihood_region(r.region, box, *lr, "a global surrogate over all " + std::to_string(gs->runs) + " runs",
+                             o.identifiable_fraction, o.valley_ratio);
   const long missing = missing_in_search + missing_in_verification;
   if (o.from_database && missing > 0) {
     char buf[400];
@@ -815,6 +816,17 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   } else {
     j["likelihood_region95"] = nullptr;
   }
+  if (lr) {  // the linearised ellipse beside the reported (likelihood) region: the local diagnostic
+    json ei;
+    for (std::size_t jj = 0; jj < box.size(); ++jj)
+      ei[box.names[jj]] = {r.region.ellipse_interval95[jj].first, r.region.ellipse_interval95[jj].second};
+    json ev = nullptr;
+    if (r.region.ellipse_valley)
+      ev = {{"direction", r.region.ellipse_valley->direction}, {"extent", r.region.ellipse_valley->extent}};
+    j["ellipse95"] = {{"interval95", ei}, {"axis_ratio", r.region.ellipse_axis_ratio}, {"valley", ev},
+                      {"rule", "linearised: recovered +- 1.96 sqrt(C_jj), C from the local surrogate's curvature "
+                               "at the recovered set; not the reported region where likelihood_region95 is given"}};
+  }
   if (m.truth) {
     std::vector<double> q;
     bool all = true;
@@ -825,7 +837,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
     if (all && a.sol.covariance_ok) {
       const bool in_ellipse = in_region(r.region, r.covariance, q);
       const bool in_likelihood = lr && lr->inside(gs->chi2(q));
-      r.truth_in_region = in_ellipse || in_likelihood;
+      r.truth_in_region = lr ? in_likelihood : in_ellipse;  // in the reported region
       j["truth_in_region95"] = r.truth_in_region;
       j["truth_in_ellipse95"] = in_ellipse;
       if (lr) j["truth_in_likelihood_region95"] = in_likelihood;

@@ -44,6 +44,34 @@ std::string direction_text(const Box& box, const std::vector<double>& d) {
   return dir;
 }
 
+namespace {
+
+// "valley: the 95% <what> is a long valley (axis ratio 14.8 >= 10); its longest axis runs along
+// (+0.57 mu_s -0.82 mu_r), 1.4 long inside the bounds: ...", from r's axis ratio, identifiability
+// and valley.
+std::string valley_warning(const Box& box, const RegionReport& r, double ratio, const char* what) {
+  const std::string dir = direction_text(box, r.valley->direction);
+  // Why it fires: the region's shape (axis ratio), or a parameter the targets leave undetermined
+  // (then the region may be wide in every direction, and its longest axis is still the one to show).
+  std::string unid;
+  for (std::size_t j = 0; j < box.size(); ++j)
+    if (!r.identifiable[j]) unid += (unid.empty() ? "" : ", ") + box.names[j];
+  char why[256];
+  if (r.axis_ratio >= ratio)
+    std::snprintf(why, sizeof why, "a long valley (axis ratio %.1f >= %.0f)", r.axis_ratio, ratio);
+  else
+    std::snprintf(why, sizeof why, "not elongated (axis ratio %.1f < %.0f) but too wide to identify %s",
+                  r.axis_ratio, ratio, unid.c_str());
+  char msg[512];
+  std::snprintf(msg, sizeof msg,
+                "valley: the 95%% %s is %s; its longest axis runs along (%s), %.3g long inside the bounds: "
+                "the targets constrain that combination poorly",
+                what, why, dir.c_str(), r.valley->extent);
+  return msg;
+}
+
+}  // namespace
+
 RegionReport analyse_region(const Box& box, const std::vector<double>& est, const Eigen::MatrixXd& cov,
                             double fraction, double ratio) {
   const std::size_t n = box.size();
@@ -95,24 +123,7 @@ RegionReport analyse_region(const Box& box, const std::vector<double>& est, cons
     for (std::size_t j = 0; j < n; ++j) v.direction.push_back(d[j]);
     v.extent = std::max(0.0, thi - tlo);
     r.valley = v;
-    const std::string dir = direction_text(box, v.direction);
-    // Why it fires: the region's shape (axis ratio), or a parameter the targets leave undetermined
-    // (then the region may be wide in every direction, and its longest axis is still the one to show).
-    std::string unid;
-    for (std::size_t j = 0; j < n; ++j)
-      if (!r.identifiable[j]) unid += (unid.empty() ? "" : ", ") + box.names[j];
-    char why[256];
-    if (r.axis_ratio >= ratio)
-      std::snprintf(why, sizeof why, "a long valley (axis ratio %.1f >= %.0f)", r.axis_ratio, ratio);
-    else
-      std::snprintf(why, sizeof why, "not elongated (axis ratio %.1f < %.0f) but too wide to identify %s",
-                    r.axis_ratio, ratio, unid.c_str());
-    char msg[512];
-    std::snprintf(msg, sizeof msg,
-                  "valley: the 95%% region is %s; its longest axis runs along (%s), %.3g long inside the bounds: "
-                  "the targets constrain that combination poorly",
-                  why, dir.c_str(), v.extent);
-    r.warnings.push_back(msg);
+    r.warnings.push_back(valley_warning(box, r, ratio, "region"));
   }
   return r;
 }
@@ -160,8 +171,16 @@ std::optional<LikelihoodRegion> likelihood_region(const Box& box,
     mean /= static_cast<double>(in.size());
     Eigen::MatrixXd cov = Eigen::MatrixXd::Zero(n, n);
     for (const auto& q : in) cov += (q - mean) * (q - mean).transpose();
+    // Each point stands for its grid cell: add a cell's own spread, step^2 / 12 per axis, so that a
+    // region a few cells across does not read as a line (an infinite axis ratio).
+    for (std::size_t j = 0; j < n; ++j) {
+      const double step = (box.hi[j] - box.lo[j]) / (per_axis - 1);
+      cov(j, j) += static_cast<double>(in.size()) * step * step / 12.0;
+    }
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(cov);
     Eigen::VectorXd ax = es.eigenvectors().col(n - 1);
+    const double lmax = es.eigenvalues()[n - 1], lmin = es.eigenvalues()[0];
+    L.axis_ratio = n < 2 ? 1.0 : lmin > 1e-15 * lmax ? std::sqrt(lmax / lmin) : INFINITY;
     if (ax[0] < 0) ax = -ax;
     double pmin = INFINITY, pmax = -INFINITY;
     for (const auto& q : in) pmin = std::min(pmin, q.dot(ax)), pmax = std::max(pmax, q.dot(ax));
@@ -171,38 +190,54 @@ std::optional<LikelihoodRegion> likelihood_region(const Box& box,
   return L;
 }
 
-void widen_by_likelihood_region(RegionReport& r, const Box& box, const LikelihoodRegion& l, const std::string& what,
-                                double fraction) {
+void report_likelihood_region(RegionReport& r, const Box& box, const LikelihoodRegion& l, const std::string& what,
+                              double fraction, double ratio) {
   const std::size_t n = box.size();
+  r.ellipse_interval95 = r.interval95;
+  r.ellipse_axis_ratio = r.axis_ratio;
+  r.ellipse_valley = r.valley;
+  // The ellipse's own identifiability and valley warnings give way to the region's (below).
+  std::vector<std::string> kept;
+  for (auto& w : r.warnings) {
+    bool ellipse_said = w.rfind("valley:", 0) == 0;
+    for (std::size_t j = 0; j < n; ++j) ellipse_said = ellipse_said || w.rfind(box.names[j] + " is not identifiable", 0) == 0;
+    if (!ellipse_said) kept.push_back(w);
+  }
+  r.warnings.swap(kept);
   for (std::size_t j = 0; j < n; ++j) {
-    auto& e = r.interval95[j];
+    const auto e = r.interval95[j];
     const auto& li = l.interval[j];
     const double we = e.second - e.first, wl = li.second - li.first;
+    char buf[512];
     if (wl > 1.5 * we + 1e-12 || li.first < e.first - 0.25 * we || li.second > e.second + 0.25 * we) {
-      char buf[400];
       std::snprintf(buf, sizeof buf,
                     "%s: the linearised 95%% interval [%.3g, %.3g] is narrower than the 95%% likelihood region of "
-                    "%s, [%.3g, %.3g] (the response is curved or flat there): the reported interval is their union",
+                    "%s, [%.3g, %.3g] (the response is curved or flat there): the reported interval is the "
+                    "likelihood region's",
+                    box.names[j].c_str(), e.first, e.second, what.c_str(), li.first, li.second);
+      r.warnings.push_back(buf);
+    } else if (we > 1.5 * wl + 1e-12 || e.first < li.first - 0.25 * wl || e.second > li.second + 0.25 * wl) {
+      std::snprintf(buf, sizeof buf,
+                    "%s: the linearised 95%% interval [%.3g, %.3g] reaches beyond the 95%% likelihood region of "
+                    "%s, [%.3g, %.3g] (one point's curvature extrapolated along a straight axis into parameters "
+                    "the runs fit worse): the reported interval is the likelihood region's",
                     box.names[j].c_str(), e.first, e.second, what.c_str(), li.first, li.second);
       r.warnings.push_back(buf);
     }
-    e = {std::min(e.first, li.first), std::max(e.second, li.second)};
+    r.interval95[j] = li;
     const double range = box.hi[j] - box.lo[j];
-    const bool was = r.identifiable[j];
-    r.identifiable[j] = was && (e.second - e.first) <= fraction * range + 1e-12;
-    if (was && !r.identifiable[j])
-      r.warnings.push_back(not_identifiable_warning(box.names[j], e.first, e.second, range, fraction));
-    r.decimals[j] = std::min(r.decimals[j], supported_decimals(0.5 * (e.second - e.first)));
+    // Identifiable: narrow, and not cut by a bound (the region could go on beyond it).
+    r.identifiable[j] = wl <= fraction * range + 1e-12 && li.first > box.lo[j] + 1e-12 && li.second < box.hi[j] - 1e-12;
+    if (!r.identifiable[j]) r.warnings.push_back(not_identifiable_warning(box.names[j], li.first, li.second, range, fraction));
+    r.decimals[j] = supported_decimals(0.5 * wl);
   }
+  r.axis_ratio = l.axis_ratio;
+  r.valley.reset();
   bool any_not = false;
   for (std::size_t j = 0; j < n; ++j) any_not = any_not || !r.identifiable[j];
-  if (n >= 2 && any_not && !r.valley && !l.axis.empty()) {
+  if (n >= 2 && !l.axis.empty() && (any_not || r.axis_ratio >= ratio)) {
     r.valley = Valley{l.axis, l.extent};
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3g", l.extent);
-    r.warnings.push_back("valley: the 95% likelihood region is too wide to identify every parameter; its "
-                         "longest axis runs along (" + direction_text(box, l.axis) + "), " + buf +
-                         " long inside the bounds");
+    r.warnings.push_back(valley_warning(box, r, ratio, ("likelihood region (" + what + ")").c_str()));
   }
 }
 

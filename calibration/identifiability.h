@@ -6,6 +6,8 @@
 //   - a valley warning is raised when the axis ratio sqrt(lambda_max / lambda_min) >= `ratio`
 //     (default 10) or a parameter is not identifiable (n >= 2), with the major axis' unit vector
 //     and the 95% region's length along it (clipped to the bounds).
+// Where a 95% likelihood region of a global surrogate is found (below), it replaces the ellipse as
+// the reported region (report_likelihood_region): same rules, applied to its grid of points.
 // Reported values are rounded to the interval: decimals of the half width's first digit.
 #pragma once
 #include <Eigen/Dense>
@@ -35,6 +37,11 @@ struct RegionReport {
   double chi2_quantile = 0;  // chi2_{n, 0.95}
   std::optional<Valley> valley;
   std::vector<std::string> warnings;
+  // Where a likelihood region is reported (report_likelihood_region), the linearised ellipse's own
+  // intervals, axis ratio and valley, kept beside it as the local diagnostic; empty otherwise.
+  std::vector<std::pair<double, double>> ellipse_interval95;
+  double ellipse_axis_ratio = 0;
+  std::optional<Valley> ellipse_valley;
 };
 
 double chi2_95(std::size_t dof);
@@ -65,6 +72,7 @@ struct LikelihoodRegion {
   double chi2_min = 0, threshold = 0;
   std::vector<double> axis;  // unit, in parameter units; empty with fewer than two inside points
   double extent = 0;
+  double axis_ratio = 1;     // sqrt(lambda_max / lambda_min) of the inside cells' scatter (each point its grid cell)
   int per_axis = 0;                          // grid points per parameter, bounds included
   std::vector<std::vector<double>> points;   // the grid, the first parameter fastest
   std::vector<double> chi2;                  // chi2 at each point
@@ -88,14 +96,19 @@ std::optional<LikelihoodRegion> likelihood_region(const Box& box,
                                                   const std::function<double(const std::vector<double>&)>& chi2,
                                                   const std::vector<double>& best, double inflation, int per_axis = 0);
 
-/// Widens a region report by a likelihood region so that no precision is claimed that either
-/// denies: each interval becomes the union of the two (with a warning where the ellipse's was
-/// narrower: wider by half, or either end beyond a quarter of its width), a parameter stays
-/// identifiable only if the union is, the decimals follow the union, and with two or more
-/// parameters of which one is not identifiable and no valley yet, the valley is the likelihood
-/// region's principal axis. `what` names the surface in the warnings ("a global surrogate over
-/// all 28 runs").
-void widen_by_likelihood_region(RegionReport& r, const Box& box, const LikelihoodRegion& l, const std::string& what,
-                                double fraction = 0.10);
+/// Makes the likelihood region the reported one. The ellipse reads one point's curvature: where
+/// the response is curved (a banana-shaped valley) or flat (a plateau, a bound) it claims a
+/// precision the runs do not support, or reaches along a straight axis into parameters the runs
+/// fit badly; the likelihood region is the chi2 surface itself over every run. So each interval
+/// becomes the likelihood region's (with a warning where the ellipse's was narrower: the region
+/// wider by half, or either end beyond a quarter of the ellipse's width; and where the ellipse's
+/// reaches beyond the region by as much), a parameter is identifiable iff its interval is at most
+/// `fraction` of its bounds and inside them, the decimals follow the interval, and the axis ratio
+/// and the valley are the region's (its inside points' principal axis and length along it; the
+/// warning fires at axis ratio >= `ratio` or with a parameter not identifiable, n >= 2). The
+/// ellipse's intervals, axis ratio and valley stay in ellipse_*. `what` names the surface in the
+/// warnings ("a global surrogate over all 28 runs").
+void report_likelihood_region(RegionReport& r, const Box& box, const LikelihoodRegion& l, const std::string& what,
+                              double fraction = 0.10, double ratio = 10.0);
 
 }  // namespace cs::calib

@@ -147,7 +147,7 @@ def calibration(d):
                 label="95% ellipse (local surrogate's curvature)")
         draw_likelihood(ax, d, j, free, "b", "95%% likelihood region (global surrogate, %s runs)" %
                         j["likelihood_region95"]["runs"] if j.get("likelihood_region95") else "")
-        iv = j["interval95"]  # the reported intervals: the union of the two
+        iv = j["interval95"]  # the reported intervals: the likelihood region's where there is one
         ax.add_patch(plt.Rectangle((iv[free[0]][0], iv[free[1]][0]), iv[free[0]][1] - iv[free[0]][0],
                                    iv[free[1]][1] - iv[free[1]][0], fill=False, ec="k", ls=":", lw=1.2,
                                    label="reported 95% intervals"))

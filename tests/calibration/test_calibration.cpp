@@ -403,10 +403,11 @@ TEST(Calibrate, FromDatabaseRunsNothingAndSaysWhereItStands) {
   EXPECT_THROW(calibrate(m, ev, empty, o), std::runtime_error);  // nothing to fit: an error, not an answer
 }
 
-// The reported 95% interval is the union of the linearised ellipse's and the 95% likelihood
-// region's of a global surrogate over every run (the ellipse alone can claim a precision a
-// curved or flat response does not support); the truth test takes either region.
-TEST(Calibrate, ReportedIntervalCoversTheLikelihoodRegion) {
+// The reported 95% interval is the 95% likelihood region's of a global surrogate over every run
+// (the ellipse alone can claim a precision a curved or flat response does not support, or reach
+// along a straight axis where the runs fit badly); the ellipse stays beside it in ellipse95, and
+// the truth test is the reported region's.
+TEST(Calibrate, ReportedIntervalIsTheLikelihoodRegions) {
   SyntheticRigEvaluator ev(SyntheticConfig::parse("noise=0.6"));
   const auto truth = std::map<std::string, double>{{"mu_s", 0.7}, {"mu_r", 0.6}};
   RunDatabase db;
@@ -420,15 +421,16 @@ TEST(Calibrate, ReportedIntervalCoversTheLikelihoodRegion) {
     const auto& n = r.box.names[j];
     const double llo = lr["interval95"][n][0].get<double>(), lhi = lr["interval95"][n][1].get<double>();
     EXPECT_LT(llo, lhi) << n;
-    EXPECT_LE(r.region.interval95[j].first, llo + 1e-12) << n;
-    EXPECT_GE(r.region.interval95[j].second, lhi - 1e-12) << n;
+    EXPECT_DOUBLE_EQ(r.region.interval95[j].first, llo) << n;
+    EXPECT_DOUBLE_EQ(r.region.interval95[j].second, lhi) << n;
+    ASSERT_TRUE(r.json.contains("ellipse95")) << n;
+    EXPECT_LT(r.json["ellipse95"]["interval95"][n][0].get<double>(), r.json["ellipse95"]["interval95"][n][1].get<double>());
     // the recovered set lies in it (the global and local surrogates agree on this smooth model)
     EXPECT_GE(r.recovered[j], llo - 0.05) << n;
     EXPECT_LE(r.recovered[j], lhi + 0.05) << n;
   }
   ASSERT_TRUE(r.json.contains("truth_in_ellipse95"));
-  EXPECT_EQ(r.json["truth_in_region95"].get<bool>(),
-            r.json["truth_in_ellipse95"].get<bool>() || r.json["truth_in_likelihood_region95"].get<bool>());
+  EXPECT_EQ(r.json["truth_in_region95"].get<bool>(), r.json["truth_in_likelihood_region95"].get<bool>());
   EXPECT_TRUE(r.json["truth_in_region95"].get<bool>());
 }
 
@@ -483,6 +485,7 @@ TEST(Identifiability, LikelihoodRegionOfAQuadraticIsItsEllipse) {
     EXPECT_NEAR(l->axis[0], u[0], 0.01);  // first component >= 0
     EXPECT_NEAR(l->axis[1], u[1], 0.01);
     EXPECT_NEAR(l->extent, 2 * std::sqrt(q * 0.01), 2 * step);
+    EXPECT_NEAR(l->axis_ratio, 5.0, 0.5);  // sd 0.1 along u against 0.02 across
     long inside = 0;
     for (std::size_t i = 0; i < l->points.size(); ++i) inside += l->inside(l->chi2[i]);
     EXPECT_NEAR(inside * step * step, M_PI * q * std::sqrt(C.determinant()), 0.05 * M_PI * q * std::sqrt(C.determinant()));
@@ -500,7 +503,7 @@ TEST(Identifiability, LikelihoodRegionOfAQuadraticIsItsEllipse) {
   EXPECT_FALSE(likelihood_region(four, [](const std::vector<double>&) { return 0.0; }, {0, 0, 0, 0}, 1.0));
 }
 
-TEST(Identifiability, ALikelihoodRegionWiderThanTheEllipseWidensTheReport) {
+TEST(Identifiability, ALikelihoodRegionWiderThanTheEllipseIsReported) {
   const Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
   Eigen::Matrix2d tight;
   tight << 1e-4, 0, 0, 1e-4;  // 95% half widths 0.0196: both identifiable, no valley
@@ -513,11 +516,15 @@ TEST(Identifiability, ALikelihoodRegionWiderThanTheEllipseWidensTheReport) {
   }, {0.6, 0.6}, 1.0);
   ASSERT_TRUE(l);
   const std::size_t before = r.warnings.size();
-  widen_by_likelihood_region(r, box, *l, "a test surface", 0.10);
+  report_likelihood_region(r, box, *l, "a test surface", 0.10, 10.0);
   EXPECT_TRUE(r.identifiable[0]);
   EXPECT_FALSE(r.identifiable[1]);
-  EXPECT_DOUBLE_EQ(r.interval95[1].first, std::min(0.6 - 0.0196, l->interval[1].first));
-  EXPECT_DOUBLE_EQ(r.interval95[1].second, l->interval[1].second);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_DOUBLE_EQ(r.interval95[j].first, l->interval[j].first) << j;
+    EXPECT_DOUBLE_EQ(r.interval95[j].second, l->interval[j].second) << j;
+  }
+  ASSERT_EQ(r.ellipse_interval95.size(), 2u);  // the ellipse's own, kept beside it
+  EXPECT_NEAR(r.ellipse_interval95[1].first, 0.6 - 1.96 * 0.01, 1e-12);
   EXPECT_LT(r.interval95[1].first, 0.2);
   EXPECT_EQ(r.decimals[0], 2);  // half width 0.0196
   EXPECT_EQ(r.decimals[1], 1);  // half width ~0.49
@@ -531,6 +538,41 @@ TEST(Identifiability, ALikelihoodRegionWiderThanTheEllipseWidensTheReport) {
   EXPECT_NE(all.find("valley: the 95% likelihood region"), std::string::npos) << all;
   for (std::size_t k = before; k < r.warnings.size(); ++k)
     EXPECT_NE(r.warnings[k].rfind("mu_s", 0), 0u) << r.warnings[k];  // nothing said against mu_s
+}
+
+// The converse: the ellipse's straight valley reaches far along mu_r (sd 0.2, axis ratio 20) where
+// the chi2 surface itself is tight in both parameters (a round region of radius 0.024). The report
+// is the region: both identifiable, no valley; the ellipse's numbers stay in ellipse_*.
+TEST(Identifiability, AnEllipseReachingBeyondTheLikelihoodRegionIsCutBackToIt) {
+  const Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
+  Eigen::Matrix2d wide;
+  wide << 1e-4, 0, 0, 0.04;
+  RegionReport r = analyse_region(box, {0.6, 0.6}, wide, 0.10, 10.0);
+  ASSERT_FALSE(r.identifiable[1]);
+  ASSERT_TRUE(r.valley);
+  auto l = likelihood_region(box, [](const std::vector<double>& p) {
+    return std::pow((p[0] - 0.6) / 0.01, 2) + std::pow((p[1] - 0.6) / 0.01, 2);
+  }, {0.6, 0.6}, 1.0);
+  ASSERT_TRUE(l);
+  report_likelihood_region(r, box, *l, "a test surface", 0.10, 10.0);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_TRUE(r.identifiable[j]) << j;
+    EXPECT_DOUBLE_EQ(r.interval95[j].first, l->interval[j].first) << j;
+    EXPECT_DOUBLE_EQ(r.interval95[j].second, l->interval[j].second) << j;
+    EXPECT_LT(r.interval95[j].second - r.interval95[j].first, 0.07) << j;
+  }
+  EXPECT_FALSE(r.valley);
+  EXPECT_LT(r.axis_ratio, 1.3);
+  EXPECT_NEAR(r.ellipse_axis_ratio, 20.0, 1e-9);
+  ASSERT_TRUE(r.ellipse_valley);
+  EXPECT_NEAR(r.ellipse_interval95[1].second, 0.6 + 1.96 * 0.2, 1e-12);
+  std::string all;
+  for (auto& w : r.warnings) all += w + "\n";
+  EXPECT_NE(all.find("mu_r: the linearised 95% interval [0.208, 0.992] reaches beyond the 95% likelihood region"),
+            std::string::npos) << all;
+  EXPECT_EQ(all.find("is not identifiable"), std::string::npos) << all;  // the ellipse's warning withdrawn
+  EXPECT_EQ(all.find("valley:"), std::string::npos) << all;
+  EXPECT_EQ(all.find("mu_s:"), std::string::npos) << all;  // nothing said against mu_s
 }
 
 TEST(Identifiability, RoundingFollowsTheInterval) {
