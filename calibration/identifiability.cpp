@@ -235,10 +235,46 @@ void report_likelihood_region(RegionReport& r, const Box& box, const LikelihoodR
   r.valley.reset();
   bool any_not = false;
   for (std::size_t j = 0; j < n; ++j) any_not = any_not || !r.identifiable[j];
-  if (n >= 2 && !l.axis.empty() && (any_not || r.axis_ratio >= ratio)) {
-    r.valley = Valley{l.axis, l.extent};
-    r.warnings.push_back(valley_warning(box, r, ratio, ("likelihood region (" + what + ")").c_str()));
+  if (n < 2 || l.axis.empty() || !(any_not || r.axis_ratio >= ratio)) return;
+  if (r.ellipse_valley && r.ellipse_axis_ratio >= ratio) {
+    // A valley at the recovered set (the ellipse's long axis) in a region whose own scatter may be
+    // round: the valley curves (a banana). Its direction is the local one; its extent, the length of
+    // the line through the recovered set along it that lies inside the region.
+    const std::vector<double>& d = r.ellipse_valley->direction;
+    double tlo = -INFINITY, thi = INFINITY;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (std::abs(d[j]) < 1e-15) continue;
+      double a = (box.lo[j] - r.estimate[j]) / d[j], b = (box.hi[j] - r.estimate[j]) / d[j];
+      if (a > b) std::swap(a, b);
+      tlo = std::max(tlo, a), thi = std::min(thi, b);
+    }
+    double step = INFINITY;
+    for (std::size_t j = 0; j < n; ++j) step = std::min(step, (box.hi[j] - box.lo[j]) / (l.per_axis - 1));
+    const double ds = 0.25 * step;
+    double inside = 0;
+    for (double t = tlo + 0.5 * ds; t < thi; t += ds) {  // the nearest grid point's verdict
+      std::size_t flat = 0, stride = 1;
+      for (std::size_t j = 0; j < n; ++j) {
+        const double x = r.estimate[j] + t * d[j];
+        const long k = std::lround((x - box.lo[j]) / (box.hi[j] - box.lo[j]) * (l.per_axis - 1));
+        flat += static_cast<std::size_t>(std::clamp(k, 0L, static_cast<long>(l.per_axis - 1))) * stride;
+        stride *= static_cast<std::size_t>(l.per_axis);
+      }
+      if (flat < l.chi2.size() && l.inside(l.chi2[flat])) inside += ds;
+    }
+    r.valley = Valley{d, inside};
+    char msg[700];
+    std::snprintf(msg, sizeof msg,
+                  "valley: the 95%% likelihood region (%s) is a valley: at the recovered set its longest axis runs "
+                  "along (%s) (local axis ratio %.1f >= %.0f; the region's own %.1f%s), %.3g of that line inside "
+                  "the region: the targets constrain that combination poorly",
+                  what.c_str(), direction_text(box, d).c_str(), r.ellipse_axis_ratio, ratio, r.axis_ratio,
+                  r.axis_ratio < ratio ? ": the valley curves" : "", inside);
+    r.warnings.push_back(msg);
+    return;
   }
+  r.valley = Valley{l.axis, l.extent};
+  r.warnings.push_back(valley_warning(box, r, ratio, ("likelihood region (" + what + ")").c_str()));
 }
 
 }  // namespace cs::calib

@@ -104,8 +104,11 @@ std::optional<LikelihoodRegion> likelihood_region(const Box& box,
 /// wider by half, or either end beyond a quarter of the ellipse's width; and where the ellipse's
 /// reaches beyond the region by as much), a parameter is identifiable iff its interval is at most
 /// `fraction` of its bounds and inside them, the decimals follow the interval, and the axis ratio
-/// and the valley are the region's (its inside points' principal axis and length along it; the
-/// warning fires at axis ratio >= `ratio` or with a parameter not identifiable, n >= 2). The
+/// is the region's. The valley warning fires (n >= 2) at the region's axis ratio >= `ratio` or with
+/// a parameter not identifiable; its direction is the ellipse's long axis where the ellipse is a
+/// valley (axis ratio >= `ratio`: the local valley at the recovered set, which a curved region's
+/// scatter hides), the extent then the length of that line through the recovered set inside the
+/// region; otherwise the region's principal axis and its length along it. The
 /// ellipse's intervals, axis ratio and valley stay in ellipse_*. `what` names the surface in the
 /// warnings ("a global surrogate over all 28 runs").
 void report_likelihood_region(RegionReport& r, const Box& box, const LikelihoodRegion& l, const std::string& what,

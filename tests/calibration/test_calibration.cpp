@@ -575,6 +575,39 @@ TEST(Identifiability, AnEllipseReachingBeyondTheLikelihoodRegionIsCutBackToIt) {
   EXPECT_EQ(all.find("mu_s:"), std::string::npos) << all;  // nothing said against mu_s
 }
 
+// A curved valley (a banana): the chi2 surface is low along a quarter circle of radius 0.6 about
+// (1.2, 1.2); at the recovered set on it the ellipse is a straight valley along the tangent (axis
+// ratio 40). The region's own scatter is far rounder, so the warning takes the local direction, says
+// the valley curves, and measures the tangent line inside the region, not the ellipse's length.
+TEST(Identifiability, ACurvedValleyKeepsItsLocalDirection) {
+  const Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
+  const double c = 1.2 - 0.6 * std::sqrt(0.5);  // the arc's midpoint, (c, c)
+  const Eigen::Vector2d u(std::sqrt(0.5), -std::sqrt(0.5)), v(std::sqrt(0.5), std::sqrt(0.5));
+  const Eigen::Matrix2d cov = 0.04 * u * u.transpose() + 2.5e-5 * v * v.transpose();
+  RegionReport r = analyse_region(box, {c, c}, cov, 0.10, 10.0);
+  ASSERT_TRUE(r.ellipse_interval95.empty());
+  ASSERT_NEAR(r.axis_ratio, 40.0, 1e-6);
+  auto l = likelihood_region(box, [](const std::vector<double>& p) {
+    return std::pow((std::hypot(p[0] - 1.2, p[1] - 1.2) - 0.6) / 0.01, 2);
+  }, {c, c}, 1.0);
+  ASSERT_TRUE(l);
+  EXPECT_LT(l->axis_ratio, 10.0);
+  report_likelihood_region(r, box, *l, "a test surface", 0.10, 10.0);
+  EXPECT_FALSE(r.identifiable[0]);
+  EXPECT_FALSE(r.identifiable[1]);
+  ASSERT_TRUE(r.valley);
+  EXPECT_NEAR(r.valley->direction[0], u[0], 1e-9);
+  EXPECT_NEAR(r.valley->direction[1], u[1], 1e-9);
+  // the tangent leaves the band |p - centre| <= 0.6 + ~0.03 at t = +-sqrt(2 * 0.6 * 0.03) ~ 0.19
+  EXPECT_GT(r.valley->extent, 0.25);
+  EXPECT_LT(r.valley->extent, 0.55);
+  EXPECT_DOUBLE_EQ(r.axis_ratio, l->axis_ratio);
+  std::string all;
+  for (auto& w : r.warnings) all += w + "\n";
+  EXPECT_NE(all.find("local axis ratio 40.0 >= 10"), std::string::npos) << all;
+  EXPECT_NE(all.find("the valley curves"), std::string::npos) << all;
+}
+
 TEST(Identifiability, RoundingFollowsTheInterval) {
   EXPECT_EQ(supported_decimals(0.04), 2);
   EXPECT_EQ(supported_decimals(0.3), 1);
