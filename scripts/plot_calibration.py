@@ -184,7 +184,7 @@ def regions(out, dirs):
         c = colours[k % len(colours)]
         rr = read_csv(os.path.join(d, "region.csv"))
         w = [j["interval95"][n][1] - j["interval95"][n][0] for n in free]
-        label = "%s: %s (%d runs), 95%% widths %s %.2f, %s %.2f" % (
+        label = "%s: %s (%d runs), reported 95%% widths %s %.2f, %s %.2f" % (
             os.path.basename(os.path.normpath(d)), "+".join(j["targets"]) if len(j["targets"]) <= 4 else
             "%d targets" % len(j["targets"]), j["evaluations"], free[0], w[0], free[1], w[1])
         ax.plot([fnum(r[free[0]]) for r in rr], [fnum(r[free[1]]) for r in rr], c + "-", label=label)
@@ -201,7 +201,7 @@ def regions(out, dirs):
     ax.set_xlabel(free[0])
     ax.set_ylabel(free[1])
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=1)
-    ax.set_title("95% regions: ellipses (solid), likelihood regions (dashed, shaded); +: recovered", fontsize=9)
+    ax.set_title("95% regions: likelihood (dashed, shaded; the reported intervals are theirs),\nlinearised ellipses (solid; local, at the recovered set); +: recovered", fontsize=9)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
 
