@@ -46,6 +46,17 @@ std::string direction_text(const Box& box, const std::vector<double>& d) {
 
 namespace {
 
+// Clips the segment est + t d, t in [tlo, thi], to the bounds.
+void clip_line_to_box(const Box& box, const std::vector<double>& est, const double* d, double& tlo, double& thi) {
+  for (std::size_t j = 0; j < box.size(); ++j) {
+    if (std::abs(d[j]) < 1e-15) continue;
+    double a = (box.lo[j] - est[j]) / d[j], b = (box.hi[j] - est[j]) / d[j];
+    if (a > b) std::swap(a, b);
+    tlo = std::max(tlo, a);
+    thi = std::min(thi, b);
+  }
+}
+
 // "valley: the 95% <what> is a long valley (axis ratio 14.8 >= 10); its longest axis runs along
 // (+0.57 mu_s -0.82 mu_r), 1.4 long inside the bounds: ...", from r's axis ratio, identifiability
 // and valley.
@@ -113,13 +124,7 @@ RegionReport analyse_region(const Box& box, const std::vector<double>& est, cons
       }
     double L = std::sqrt(lmax * r.chi2_quantile);  // half-length of the 95% ellipse's major axis
     double tlo = -L, thi = L;
-    for (std::size_t j = 0; j < n; ++j) {  // clip the segment est + t d to the bounds
-      if (std::abs(d[j]) < 1e-15) continue;
-      double a = (box.lo[j] - est[j]) / d[j], b = (box.hi[j] - est[j]) / d[j];
-      if (a > b) std::swap(a, b);
-      tlo = std::max(tlo, a);
-      thi = std::min(thi, b);
-    }
+    clip_line_to_box(box, est, d.data(), tlo, thi);  // the major axis inside the bounds
     for (std::size_t j = 0; j < n; ++j) v.direction.push_back(d[j]);
     v.extent = std::max(0.0, thi - tlo);
     r.valley = v;
@@ -242,12 +247,7 @@ void report_likelihood_region(RegionReport& r, const Box& box, const LikelihoodR
     // the line through the recovered set along it that lies inside the region.
     const std::vector<double>& d = r.ellipse_valley->direction;
     double tlo = -INFINITY, thi = INFINITY;
-    for (std::size_t j = 0; j < n; ++j) {
-      if (std::abs(d[j]) < 1e-15) continue;
-      double a = (box.lo[j] - r.estimate[j]) / d[j], b = (box.hi[j] - r.estimate[j]) / d[j];
-      if (a > b) std::swap(a, b);
-      tlo = std::max(tlo, a), thi = std::min(thi, b);
-    }
+    clip_line_to_box(box, r.estimate, d.data(), tlo, thi);
     double step = INFINITY;
     for (std::size_t j = 0; j < n; ++j) step = std::min(step, (box.hi[j] - box.lo[j]) / (l.per_axis - 1));
     const double ds = 0.25 * step;
