@@ -232,8 +232,18 @@ void report_likelihood_region(RegionReport& r, const Box& box, const LikelihoodR
     r.interval95[j] = li;
     const double range = box.hi[j] - box.lo[j];
     // Identifiable: narrow, and not cut by a bound (the region could go on beyond it).
-    r.identifiable[j] = wl <= fraction * range + 1e-12 && li.first > box.lo[j] + 1e-12 && li.second < box.hi[j] - 1e-12;
-    if (!r.identifiable[j]) r.warnings.push_back(not_identifiable_warning(box.names[j], li.first, li.second, range, fraction));
+    const bool narrow = wl <= fraction * range + 1e-12;
+    const bool at_bound = li.first <= box.lo[j] + 1e-12 || li.second >= box.hi[j] - 1e-12;
+    r.identifiable[j] = narrow && !at_bound;
+    if (!narrow) {
+      r.warnings.push_back(not_identifiable_warning(box.names[j], li.first, li.second, range, fraction));
+    } else if (at_bound) {
+      std::snprintf(buf, sizeof buf,
+                    "%s is not identifiable from these targets: its 95%% interval [%.3g, %.3g] is narrow but ends "
+                    "at the bound %.3g, where the region may go on: widen the bounds",
+                    box.names[j].c_str(), li.first, li.second, li.first <= box.lo[j] + 1e-12 ? box.lo[j] : box.hi[j]);
+      r.warnings.push_back(buf);
+    }
     r.decimals[j] = supported_decimals(0.5 * wl);
   }
   r.axis_ratio = l.axis_ratio;

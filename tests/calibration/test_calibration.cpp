@@ -608,6 +608,27 @@ TEST(Identifiability, ACurvedValleyKeepsItsLocalDirection) {
   EXPECT_NE(all.find("the valley curves"), std::string::npos) << all;
 }
 
+// A narrow region that ends at a bound is not called identifiable (it may go on beyond the bound),
+// and the warning says so rather than quoting a width below the threshold.
+TEST(Identifiability, ANarrowRegionAtABoundIsNotIdentifiable) {
+  const Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
+  Eigen::Matrix2d tight;
+  tight << 1e-4, 0, 0, 1e-4;
+  RegionReport r = analyse_region(box, {0.6, 0.06}, tight, 0.10, 10.0);
+  auto l = likelihood_region(box, [](const std::vector<double>& p) {
+    return std::pow((p[0] - 0.6) / 0.01, 2) + std::pow((p[1] - 0.06) / 0.01, 2);
+  }, {0.6, 0.06}, 1.0);
+  ASSERT_TRUE(l);
+  report_likelihood_region(r, box, *l, "a test surface", 0.10, 10.0);
+  EXPECT_TRUE(r.identifiable[0]);
+  EXPECT_FALSE(r.identifiable[1]);
+  EXPECT_DOUBLE_EQ(r.interval95[1].first, 0.05);
+  std::string all;
+  for (auto& w : r.warnings) all += w + "\n";
+  EXPECT_NE(all.find("mu_r is not identifiable from these targets: its 95% interval [0.05, "), std::string::npos) << all;
+  EXPECT_NE(all.find("ends at the bound 0.05"), std::string::npos) << all;
+}
+
 TEST(Identifiability, RoundingFollowsTheInterval) {
   EXPECT_EQ(supported_decimals(0.04), 2);
   EXPECT_EQ(supported_decimals(0.3), 1);
