@@ -209,19 +209,22 @@ void report_likelihood_region(RegionReport& r, const Box& box, const LikelihoodR
     if (!ellipse_said) kept.push_back(w);
   }
   r.warnings.swap(kept);
+  const bool have_ellipse = static_cast<std::size_t>(r.eigenvalues.size()) == n;  // (no covariance: nothing to compare)
   for (std::size_t j = 0; j < n; ++j) {
     const auto e = r.interval95[j];
     const auto& li = l.interval[j];
     const double we = e.second - e.first, wl = li.second - li.first;
     char buf[512];
-    if (wl > 1.5 * we + 1e-12 || li.first < e.first - 0.25 * we || li.second > e.second + 0.25 * we) {
+    const bool region_wider = wl > 1.5 * we + 1e-12 || li.first < e.first - 0.25 * we || li.second > e.second + 0.25 * we;
+    const bool ellipse_wider = we > 1.5 * wl + 1e-12 || e.first < li.first - 0.25 * wl || e.second > li.second + 0.25 * wl;
+    if (have_ellipse && region_wider) {
       std::snprintf(buf, sizeof buf,
                     "%s: the linearised 95%% interval [%.3g, %.3g] is narrower than the 95%% likelihood region of "
                     "%s, [%.3g, %.3g] (the response is curved or flat there): the reported interval is the "
                     "likelihood region's",
                     box.names[j].c_str(), e.first, e.second, what.c_str(), li.first, li.second);
       r.warnings.push_back(buf);
-    } else if (we > 1.5 * wl + 1e-12 || e.first < li.first - 0.25 * wl || e.second > li.second + 0.25 * wl) {
+    } else if (have_ellipse && ellipse_wider) {
       std::snprintf(buf, sizeof buf,
                     "%s: the linearised 95%% interval [%.3g, %.3g] reaches beyond the 95%% likelihood region of "
                     "%s, [%.3g, %.3g] (one point's curvature extrapolated along a straight axis into parameters "
