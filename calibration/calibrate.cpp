@@ -813,10 +813,7 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
                                 {"runs", gs->runs}, {"degrees", gs->degrees}, {"box_fraction", lr->box_fraction()},
                                 {"rule", "global surrogate over every run of the search; chi2 <= chi2_min + "
                                          "max(1, chi2/dof) * chi2_{n,0.95} on a grid over the bounds"}};
-  } else {
-    j["likelihood_region95"] = nullptr;
-  }
-  if (lr) {  // the linearised ellipse beside the reported (likelihood) region: the local diagnostic
+    // the linearised ellipse beside the reported (likelihood) region: the local diagnostic
     json ei;
     for (std::size_t jj = 0; jj < box.size(); ++jj)
       ei[box.names[jj]] = {r.region.ellipse_interval95[jj].first, r.region.ellipse_interval95[jj].second};
@@ -826,6 +823,8 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
     j["ellipse95"] = {{"interval95", ei}, {"axis_ratio", r.region.ellipse_axis_ratio}, {"valley", ev},
                       {"rule", "linearised: recovered +- 1.96 sqrt(C_jj), C from the local surrogate's curvature "
                                "at the recovered set; not the reported region where likelihood_region95 is given"}};
+  } else {
+    j["likelihood_region95"] = nullptr;
   }
   if (m.truth) {
     std::vector<double> q;
