@@ -141,6 +141,23 @@ bool in_region(const RegionReport& r, const Eigen::MatrixXd& cov, const std::vec
   return m <= r.chi2_quantile;
 }
 
+bool LikelihoodRegion::inside_at(const std::vector<double>& q) const {
+  // The grid runs from points.front() (the box's low corner) to points.back() (its high corner),
+  // per_axis points per parameter, the first parameter fastest.
+  if (points.empty() || per_axis < 2 || q.size() != points.front().size()) return false;
+  const std::vector<double>& lo = points.front();
+  const std::vector<double>& hi = points.back();
+  std::size_t flat = 0, stride = 1;
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    const double u = (q[j] - lo[j]) / (hi[j] - lo[j]);
+    if (!(u >= -1e-9 && u <= 1.0 + 1e-9)) return false;  // (a point on the box's face counts as on it)
+    const long k = std::clamp(std::lround(u * (per_axis - 1)), 0L, static_cast<long>(per_axis - 1));
+    flat += static_cast<std::size_t>(k) * stride;
+    stride *= static_cast<std::size_t>(per_axis);
+  }
+  return flat < chi2.size() && inside(chi2[flat]);
+}
+
 int likelihood_grid_points(std::size_t n) { return n == 1 ? 401 : n == 2 ? 121 : n == 3 ? 41 : 0; }
 
 std::optional<LikelihoodRegion> likelihood_region(const Box& box,
@@ -265,15 +282,10 @@ void report_likelihood_region(RegionReport& r, const Box& box, const LikelihoodR
     for (std::size_t j = 0; j < n; ++j) step = std::min(step, (box.hi[j] - box.lo[j]) / (l.per_axis - 1));
     const double ds = 0.25 * step;
     double inside = 0;
-    for (double t = tlo + 0.5 * ds; t < thi; t += ds) {  // the nearest grid point's verdict
-      std::size_t flat = 0, stride = 1;
-      for (std::size_t j = 0; j < n; ++j) {
-        const double x = r.estimate[j] + t * d[j];
-        const long k = std::lround((x - box.lo[j]) / (box.hi[j] - box.lo[j]) * (l.per_axis - 1));
-        flat += static_cast<std::size_t>(std::clamp(k, 0L, static_cast<long>(l.per_axis - 1))) * stride;
-        stride *= static_cast<std::size_t>(l.per_axis);
-      }
-      if (flat < l.chi2.size() && l.inside(l.chi2[flat])) inside += ds;
+    std::vector<double> x(n);
+    for (double t = tlo + 0.5 * ds; t < thi; t += ds) {
+      for (std::size_t j = 0; j < n; ++j) x[j] = r.estimate[j] + t * d[j];
+      if (l.inside_at(x)) inside += ds;
     }
     r.valley = Valley{d, inside};
     char msg[700];

@@ -77,6 +77,8 @@ struct LikelihoodRegion {
   std::vector<std::vector<double>> points;   // the grid, the first parameter fastest
   std::vector<double> chi2;                  // chi2 at each point
   bool inside(double chi2_value) const { return chi2_value <= threshold; }
+  /// The verdict of the grid point nearest to q (parameter units); false outside the grid's box.
+  bool inside_at(const std::vector<double>& q) const;
   /// The share of the grid's points inside: the region's size as a fraction of the bounds' box
   /// (length, area or volume), one number to compare calibrations with different targets by.
   double box_fraction() const {

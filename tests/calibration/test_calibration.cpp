@@ -503,6 +503,35 @@ TEST(Identifiability, LikelihoodRegionOfAQuadraticIsItsEllipse) {
   EXPECT_FALSE(likelihood_region(four, [](const std::vector<double>&) { return 0.0; }, {0, 0, 0, 0}, 1.0));
 }
 
+// inside_at(q) is the verdict of the grid point nearest to q: an ellipse about (0.5, 0.5), semi-axes
+// 0.25 along a and 0.15 along b (so swapped strides would read it wrong), read at points just
+// inside and just outside it (a grid step is 0.1 here), at a corner of the box, and off the box,
+// where it is false whatever chi2 would have said.
+TEST(Identifiability, InsideAtReadsTheNearestGridPoint) {
+  const Box box{{"a", "b"}, {0.0, 0.0}, {1.0, 1.0}};
+  auto ellipse = [](const std::vector<double>& p) {  // threshold 0 + chi2_95(2): the ellipse itself
+    const double u = (p[0] - 0.5) / 0.25, v = (p[1] - 0.5) / 0.15;
+    return chi2_95(2) * (u * u + v * v);
+  };
+  auto l = likelihood_region(box, ellipse, {0.5, 0.5}, 1.0, 11);
+  ASSERT_TRUE(l);
+  EXPECT_TRUE(l->inside_at({0.5, 0.5}));
+  EXPECT_TRUE(l->inside_at({0.54, 0.46}));   // nearest (0.5, 0.5)
+  EXPECT_TRUE(l->inside_at({0.66, 0.5}));    // nearest (0.7, 0.5): u = 0.8
+  EXPECT_FALSE(l->inside_at({0.76, 0.5}));   // nearest (0.8, 0.5): u = 1.2
+  EXPECT_TRUE(l->inside_at({0.5, 0.59}));    // nearest (0.5, 0.6): v = 0.67
+  EXPECT_FALSE(l->inside_at({0.5, 0.34}));   // nearest (0.5, 0.3): v = 1.33 (read as (0.3, 0.5): inside)
+  EXPECT_FALSE(l->inside_at({0.66, 0.66}));  // nearest (0.7, 0.7)
+  EXPECT_FALSE(l->inside_at({0.0, 0.0}));    // a corner of the box
+  auto everywhere = likelihood_region(box, [](const std::vector<double>&) { return 0.0; }, {0.5, 0.5}, 1.0, 11);
+  ASSERT_TRUE(everywhere);
+  EXPECT_TRUE(everywhere->inside_at({0.0, 0.0}));
+  EXPECT_TRUE(everywhere->inside_at({1.0, 1.0}));
+  EXPECT_FALSE(everywhere->inside_at({1.01, 0.5}));  // off the box
+  EXPECT_FALSE(everywhere->inside_at({0.5, -0.01}));
+  EXPECT_FALSE(everywhere->inside_at({0.5}));         // wrong dimension
+}
+
 TEST(Identifiability, ALikelihoodRegionWiderThanTheEllipseIsReported) {
   const Box box{{"mu_s", "mu_r"}, {0.05, 0.05}, {1.2, 1.2}};
   Eigen::Matrix2d tight;
