@@ -694,24 +694,43 @@ void Simulation::compute_forces(AfterForces after) {
       }
       batch.size = 0;
     };
-    for (std::size_t k = k_lo; k < k_hi; ++k) {
-      const std::uint32_t i = pair_i_[k], j = pair_j_[k];
-      Vec3 d = x[i] - x[j];
-      if (periodic) d = minimum_image(d);
-      const double rs = rad[i] + rad[j];
-      const double r2 = d.squaredNorm();
-      if (r2 >= rs * rs) {
+    // Two passes over each chunk of listed pairs. The first only tests contact and writes the
+    // touching pairs' indices into a compact list (the index stored whatever the outcome, the count
+    // advanced by it: no branch on the outcome, which is close to a coin toss in a dense pile, so
+    // the loads of many pairs are in flight at once); a separated pair's history is dropped there
+    // (a branch taken only when a contact ends). The second gathers the touching pairs into the
+    // batch. Same pairs, same order, same arithmetic: the same bits as one pass.
+    constexpr std::size_t kChunk = 256;
+    std::uint32_t touching[kChunk];
+    for (std::size_t k0 = k_lo; k0 < k_hi; k0 += kChunk) {
+      const std::size_t k1 = std::min(k0 + kChunk, k_hi);
+      std::size_t nt = 0;
+      for (std::size_t k = k0; k < k1; ++k) {
+        const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+        Vec3 d = x[i] - x[j];
+        if (periodic) d = minimum_image(d);
+        const double rs = rad[i] + rad[j];
+        const bool touch = d.squaredNorm() < rs * rs;
+        touching[nt] = static_cast<std::uint32_t>(k);
+        nt += touch;
         // Separated: the history is dropped (written only if there is one to drop).
-        if (pair_live_[k]) {
+        const unsigned drop = static_cast<unsigned>(!touch) & static_cast<unsigned>(pair_live_[k]);
+        if (drop) {
           pair_h_[k].reset();
           pair_live_[k] = 0;
         }
-        continue;
       }
-      pair_live_[k] = 1;
-      batch.add(static_cast<std::uint32_t>(k), i, j, d, r2, rad[i], rad[j], mass[i], mass[j], v[i] - v[j], w[i], w[j],
-                pair_h_[k], *coef[mat[i] * nmat + mat[j]]);
-      if (batch.full()) flush();
+      for (std::size_t q = 0; q < nt; ++q) {
+        const std::uint32_t k = touching[q];
+        const std::uint32_t i = pair_i_[k], j = pair_j_[k];
+        Vec3 d = x[i] - x[j];
+        if (periodic) d = minimum_image(d);
+        const double r2 = d.squaredNorm();
+        pair_live_[k] = 1;
+        batch.add(k, i, j, d, r2, rad[i], rad[j], mass[i], mass[j], v[i] - v[j], w[i], w[j], pair_h_[k],
+                  *coef[mat[i] * nmat + mat[j]]);
+        if (batch.full()) flush();
+      }
     }
     flush();
 #pragma omp barrier
