@@ -35,4 +35,30 @@ void PairBatch::evaluate(double dt, bool forbid_attraction) {
   }
 }
 
+void WallBatch::evaluate(double dt, bool forbid_attraction) {
+#pragma GCC ivdep
+  for (int b = 0; b < size; ++b) {
+    ContactKinematicsT<Lane3> kin;
+    kin.n = Lane3(nx[b], ny[b], nz[b]);
+    kin.overlap = overlap[b];
+    kin.Reff = reff[b];
+    kin.meff = meff[b];
+    kin.v_rel = Lane3(vx[b], vy[b], vz[b]);
+    kin.w_rel = Lane3(wx[b], wy[b], wz[b]);
+    PairCoefficients c;
+    c.Ystar = Ystar[b], c.Gstar = Gstar[b], c.damping_n = damping_n[b], c.damping_t = damping_t[b];
+    c.mu = mu[b], c.mu_r = mu_r[b];
+    ContactHistoryT<Lane3> h;
+    h.shear = Lane3(sx[b], sy[b], sz[b]);
+    h.roll = Lane3(rx[b], ry[b], rz[b]);
+    ContactResultT<Lane3> res = ContactModel::evaluate(kin, c, dt, forbid_attraction, h);
+    const Lane3 nxF = kin.n.cross(res.tangential);
+    fx[b] = res.force.x(), fy[b] = res.force.y(), fz[b] = res.force.z();
+    nfx[b] = nxF.x(), nfy[b] = nxF.y(), nfz[b] = nxF.z();
+    mx[b] = res.roll_torque.x(), my[b] = res.roll_torque.y(), mz[b] = res.roll_torque.z();
+    sx[b] = h.shear.x(), sy[b] = h.shear.y(), sz[b] = h.shear.z();
+    rx[b] = h.roll.x(), ry[b] = h.roll.y(), rz[b] = h.roll.z();
+  }
+}
+
 }  // namespace cs::dem

@@ -59,4 +59,47 @@ struct PairBatch {
   void evaluate(double dt, bool forbid_attraction);
 };
 
+/// Particle-wall contacts a batch at a time, as PairBatch for pairs: the caller finds each
+/// contact's geometry (normal, overlap, the contact point's velocity against the wall's) and its
+/// history, the same contact law runs on every lane in one SIMD loop (R* = R_i, m* = m_i: the
+/// wall's radius and mass are infinite), and the caller adds the forces back in lane order.
+struct WallBatch {
+  static constexpr int kLanes = 64;
+  int size = 0;
+  std::uint32_t p[kLanes];  // the particle
+  int slot[kLanes];         // its wall slot that keeps this contact's history (-1: none)
+  // In: the unit normal (wall to particle), the overlap, R* and m*, the contact point's relative
+  // velocity, omega_i, the history, the coefficients; c_i = R_i - dn/2 (the lever arm).
+  alignas(64) double nx[kLanes], ny[kLanes], nz[kLanes], overlap[kLanes], reff[kLanes], meff[kLanes];
+  alignas(64) double vx[kLanes], vy[kLanes], vz[kLanes], wx[kLanes], wy[kLanes], wz[kLanes];
+  alignas(64) double sx[kLanes], sy[kLanes], sz[kLanes], rx[kLanes], ry[kLanes], rz[kLanes];
+  alignas(64) double Ystar[kLanes], Gstar[kLanes], damping_n[kLanes], damping_t[kLanes], mu[kLanes],
+      mu_r[kLanes];
+  alignas(64) double cr[kLanes];
+  // Out: the force on the particle, n x Ft, the rolling torque; the history in sx..rz, in place.
+  alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes];
+  alignas(64) double nfx[kLanes], nfy[kLanes], nfz[kLanes];
+  alignas(64) double mx[kLanes], my[kLanes], mz[kLanes];
+
+  bool has_room(int n) const { return size + n <= kLanes; }
+
+  [[gnu::always_inline]] inline void add(std::uint32_t pi, int pslot, const Vec3& n, double dn, double R,
+                                         double m, double c_i, const Vec3& v_rel, const Vec3& w,
+                                         const ContactHistory& h, const PairCoefficients& c) {
+    const int b = size++;
+    p[b] = pi;
+    slot[b] = pslot;
+    nx[b] = n.x(), ny[b] = n.y(), nz[b] = n.z(), overlap[b] = dn, reff[b] = R, meff[b] = m, cr[b] = c_i;
+    vx[b] = v_rel.x(), vy[b] = v_rel.y(), vz[b] = v_rel.z();
+    wx[b] = w.x(), wy[b] = w.y(), wz[b] = w.z();
+    sx[b] = h.shear.x(), sy[b] = h.shear.y(), sz[b] = h.shear.z();
+    rx[b] = h.roll.x(), ry[b] = h.roll.y(), rz[b] = h.roll.z();
+    Ystar[b] = c.Ystar, Gstar[b] = c.Gstar, damping_n[b] = c.damping_n, damping_t[b] = c.damping_t;
+    mu[b] = c.mu, mu_r[b] = c.mu_r;
+  }
+
+  /// ContactModel::evaluate on every lane (pair_batch.cpp, vectorised as PairBatch::evaluate).
+  void evaluate(double dt, bool forbid_attraction);
+};
+
 }  // namespace cs::dem

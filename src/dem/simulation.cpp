@@ -738,6 +738,30 @@ void Simulation::compute_forces(AfterForces after) {
     const std::size_t i_hi = balanced ? part_split_[t + 1] : n * (t + 1) / nth;
     double maxd2 = 0;
     bool out = false;
+    // Wall contacts go through the contact law a batch at a time too (pair_batch.h); a particle's
+    // contacts are never split between two batches, and each particle's wall forces are summed
+    // in contact order and added to its pair forces, as one contact at a time would add them.
+    WallBatch walls;
+    auto flush_walls = [&] {
+      walls.evaluate(dt, no_attr);
+      for (int b = 0; b < walls.size;) {
+        const std::uint32_t i = walls.p[b];
+        Vec3 fw = Vec3::Zero(), tw = Vec3::Zero();
+        for (; b < walls.size && walls.p[b] == i; ++b) {
+          fw += Vec3(walls.fx[b], walls.fy[b], walls.fz[b]);
+          tw += -walls.cr[b] * Vec3(walls.nfx[b], walls.nfy[b], walls.nfz[b]) +
+                Vec3(walls.mx[b], walls.my[b], walls.mz[b]);
+          if (walls.slot[b] >= 0) {
+            ContactHistory& h = wslots_[i][walls.slot[b]].h;
+            h.shear = Vec3(walls.sx[b], walls.sy[b], walls.sz[b]);
+            h.roll = Vec3(walls.rx[b], walls.ry[b], walls.rz[b]);
+          }
+        }
+        p_.f[i] += fw;
+        p_.torque[i] += tw;
+      }
+      walls.size = 0;
+    };
     for (std::size_t i = i_lo; i < i_hi; ++i) {
       Vec3 f = mass[i] * settings_.gravity;
       Vec3 tq = Vec3::Zero();
@@ -748,8 +772,12 @@ void Simulation::compute_forces(AfterForces after) {
       }
       p_.f[i] = f;
       p_.torque[i] = tq;
-      if (wrow_[i + 1] > wrow_[i]) compute_wall_contacts(i);  // (no candidates: slots cleared at the build)
+      if (wrow_[i + 1] > wrow_[i]) {  // (no candidates: slots cleared at the build)
+        if (!walls.has_room(kMaxWallHits)) flush_walls();
+        gather_wall_contacts(i, walls);
+      }
     }
+    flush_walls();
     // The forces of this thread's particles are complete and no other thread reads their state
     // from here on: integrate them in the same parallel region (their data still in cache).
     if (after == AfterForces::kCloseKick) {
@@ -776,18 +804,7 @@ void Simulation::compute_forces(AfterForces after) {
   }
 }
 
-void Simulation::store_wall_slots(std::array<WallContact, kWallSlots>& slots, const RawWallContact* next, int n) {
-  // Slots are packed from the front; a slot past n only needs its key cleared (a slot whose key is
-  // -1 is never read), so the 336-byte array is not rewritten for every particle at every step.
-  for (int s = 0; s < n; ++s) {
-    slots[s].key = next[s].key;
-    slots[s].h.shear = Vec3(next[s].h[0], next[s].h[1], next[s].h[2]);
-    slots[s].h.roll = Vec3(next[s].h[3], next[s].h[4], next[s].h[5]);
-  }
-  for (int s = n; s < kWallSlots; ++s) slots[s].key = -1;
-}
-
-void Simulation::compute_wall_contacts(std::size_t i) {
+void Simulation::gather_wall_contacts(std::size_t i, WallBatch& batch) {
   struct Hit {
     std::int64_t key;
     int group, surface;
@@ -808,42 +825,36 @@ void Simulation::compute_wall_contacts(std::size_t i) {
     }
     if (planes_only) {
       std::array<WallContact, kWallSlots>& slots = wslots_[i];
-      RawWallContact next[kWallSlots];  // uninitialised: only [0, ns) is written and read
-      int ns = 0;
-      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+      std::int64_t next_key[kWallSlots];
+      int ns = 0, nh = 0;
       for (std::uint32_t q = wrow_[i]; q < wrow_[i + 1]; ++q) {
         const std::int64_t key = wcand_[q];
         const int g = static_cast<int>(key >> 32);
         const WallPlane& P = world_[g].planes[key & 0xffffffff];
         const double dist = (xi - P.point).dot(P.normal);
-        if (dist >= ri) continue;
+        if (dist >= ri || nh >= kMaxWallHits) continue;
+        ++nh;
         ContactHistory hist;
         for (int s = 0; s < kWallSlots; ++s)
           if (slots[s].key == key) {
             hist = slots[s].h;
             break;
           }
-        ContactKinematics kin;
-        kin.n = P.normal;
-        kin.overlap = ri - dist;
-        kin.Reff = ri;
-        kin.meff = p_.mass[i];
-        const double cr = ri - 0.5 * kin.overlap;
-        kin.v_rel = p_.v[i] + kin.n.cross(cr * p_.omega[i]) - wall_velocity(g, xi - dist * P.normal);
-        kin.w_rel = p_.omega[i];
-        const ContactResult res = ContactModel::evaluate(kin, *coef_[p_.material[i] * materials_.size() + groups_[g].material],
-                                                         settings_.dt, settings_.forbid_attraction, hist);
-        f += res.force;
-        t += -cr * kin.n.cross(res.tangential) + res.roll_torque;
-        if (ns < kWallSlots) next[ns++].set(key, hist);
+        const double overlap = ri - dist;
+        const double cr = ri - 0.5 * overlap;
+        const Vec3 v_rel = p_.v[i] + P.normal.cross(cr * p_.omega[i]) - wall_velocity(g, xi - dist * P.normal);
+        const int slot = ns < kWallSlots ? ns : -1;
+        if (ns < kWallSlots) next_key[ns++] = key;
+        batch.add(static_cast<std::uint32_t>(i), slot, P.normal, overlap, ri, p_.mass[i], cr, v_rel, p_.omega[i],
+                  hist, *coef_[p_.material[i] * materials_.size() + groups_[g].material]);
       }
-      store_wall_slots(slots, next, ns);
-      p_.f[i] += f;
-      p_.torque[i] += t;
+      // Slots are packed from the front (the histories follow when the batch is evaluated); a
+      // slot past ns only needs its key cleared (a slot whose key is -1 is never read).
+      for (int s = 0; s < kWallSlots; ++s) slots[s].key = s < ns ? next_key[s] : -1;
       return;
     }
   }
-  constexpr int kMaxHits = 16;
+  constexpr int kMaxHits = kMaxWallHits;
   Hit hits[kMaxHits];
   int nh = 0;
   // 1. Geometric contacts with the candidates: planes and triangle face contacts in candidate
@@ -929,12 +940,11 @@ void Simulation::compute_wall_contacts(std::size_t i) {
       }
     }
   }
-  // 3. Forces with the shared contact law (R* = R_i, m* = m_i).
+  // 3. The contacts into the batch for the shared contact law (R* = R_i, m* = m_i).
   const PairCoefficients* coef_cache = nullptr;
   int coef_mat = -1;
-  Vec3 f = Vec3::Zero(), t = Vec3::Zero();
   int nslot = 0;
-  RawWallContact next[kWallSlots];
+  std::int64_t next_key[kWallSlots];
   for (int h = 0; h < nh; ++h) {
     const Hit& H = hits[h];
     const int wm = groups_[H.group].material;
@@ -944,22 +954,14 @@ void Simulation::compute_wall_contacts(std::size_t i) {
     }
     ContactHistory hist;
     if (slot_of_hit[h] >= 0) hist = old[slot_of_hit[h]].h;
-    ContactKinematics kin;
-    kin.n = H.n;
-    kin.overlap = H.overlap;
-    kin.Reff = ri;
-    kin.meff = p_.mass[i];
     const double cr = ri - 0.5 * H.overlap;
-    kin.v_rel = p_.v[i] + H.n.cross(cr * p_.omega[i]) - wall_velocity(H.group, H.cp);
-    kin.w_rel = p_.omega[i];
-    const ContactResult res = ContactModel::evaluate(kin, *coef_cache, settings_.dt, settings_.forbid_attraction, hist);
-    f += res.force;
-    t += -cr * H.n.cross(res.tangential) + res.roll_torque;
-    if (nslot < kWallSlots) next[nslot++].set(H.key, hist);
+    const Vec3 v_rel = p_.v[i] + H.n.cross(cr * p_.omega[i]) - wall_velocity(H.group, H.cp);
+    const int slot = nslot < kWallSlots ? nslot : -1;
+    if (nslot < kWallSlots) next_key[nslot++] = H.key;
+    batch.add(static_cast<std::uint32_t>(i), slot, H.n, H.overlap, ri, p_.mass[i], cr, v_rel, p_.omega[i], hist,
+              *coef_cache);
   }
-  store_wall_slots(slots, next, nslot);
-  p_.f[i] += f;
-  p_.torque[i] += t;
+  for (int s = 0; s < kWallSlots; ++s) slots[s].key = s < nslot ? next_key[s] : -1;
 }
 
 // ---------------------------------------------------------------- stepping

@@ -20,6 +20,8 @@
 
 namespace cs::dem {
 
+struct WallBatch;
+
 struct Settings {
   double dt = 1e-5;                      // [s]
   Vec3 gravity = Vec3(0, 0, -9.81);      // [m/s^2]
@@ -146,18 +148,7 @@ class Simulation {
     std::int64_t key = -1;  // wall_key, -1 = empty
     ContactHistory h;
   };
-  // Scratch form of a wall contact with no initialisers (built on the stack in the hot loop).
-  struct RawWallContact {
-    std::int64_t key;
-    double h[6];  // shear xyz, roll xyz
-    void set(std::int64_t k, const ContactHistory& c) {
-      key = k;
-      h[0] = c.shear.x(), h[1] = c.shear.y(), h[2] = c.shear.z();
-      h[3] = c.roll.x(), h[4] = c.roll.y(), h[5] = c.roll.z();
-    }
-  };
-  static void store_wall_slots(std::array<WallContact, kWallSlots>& slots, const RawWallContact* next, int n);
-
+  static constexpr int kMaxWallHits = 16;  // wall contacts of one particle at one step, at most
   void update_walls(double t);
   void rebuild(bool sort_allowed = true);
   void build_lists(const std::vector<Vec3>& xs);
@@ -174,7 +165,10 @@ class Simulation {
   void kick_drift();
   template <bool Periodic>
   void kick_drift_one(std::size_t i, int kicks, double& maxd2, bool& out);
-  void compute_wall_contacts(std::size_t i);
+  /// Finds particle i's wall contacts, their histories and the contact points' velocities, and
+  /// adds them to the batch (at most kMaxWallHits); the slots' keys are set here, their
+  /// histories when the batch is evaluated.
+  void gather_wall_contacts(std::size_t i, WallBatch& batch);
   double max_wall_displacement(double t) const;
   Vec3 minimum_image(Vec3 d) const;
   void wrap(Vec3& x) const;

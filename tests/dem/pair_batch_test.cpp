@@ -116,3 +116,75 @@ TEST(PairBatch, EveryLaneMatchesTheContactLawOnePairAtATime) {
   EXPECT_GT(roll_free, 50);
   EXPECT_GT(pulled, 5);
 }
+
+// The wall batch against the contact law one wall contact at a time with Eigen vectors, as the
+// wall pass did before it (R* = R_i, m* = m_i): force, n x Ft, rolling torque and history on every
+// lane, sticking and sliding, rolling below and at its limit, mu_r = 0; the lane's particle and
+// slot are carried through untouched.
+TEST(WallBatch, EveryLaneMatchesTheContactLawOneContactAtATime) {
+  std::mt19937_64 rng(54321);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  MaterialTable frictional = test::table(0.3, 0.3, 0.6), no_rolling = test::table(0.5, 0.4, 0.0);
+  const double dt = 5e-5;
+  int slid = 0, stuck = 0, roll_limited = 0, roll_free = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const bool no_attr = trial % 2 == 0;
+    WallBatch batch;
+    struct Contact {
+      Vec3 n, v, w;
+      double R, m, dn, cr;
+      ContactHistory h;
+      PairCoefficients c;
+    };
+    std::vector<Contact> cs;
+    const int n = trial % 3 == 0 ? WallBatch::kLanes : 1 + trial % WallBatch::kLanes;
+    for (int b = 0; b < n; ++b) {
+      Contact k;
+      k.R = 0.02 + 0.01 * pos(rng);
+      k.m = 4800 * 4.18879 * k.R * k.R * k.R;
+      k.n = Vec3(u(rng), u(rng), u(rng)).normalized();
+      k.dn = 0.01 * k.R * pos(rng);
+      k.cr = k.R - 0.5 * k.dn;
+      k.v = 2.0 * Vec3(u(rng), u(rng), u(rng));
+      k.w = 50.0 * Vec3(u(rng), u(rng), u(rng));
+      const double big = pos(rng) < 0.5 ? 1e-6 : 1e-3;
+      k.h.shear = big * Vec3(u(rng), u(rng), u(rng));
+      k.h.roll = (big * 10) * Vec3(u(rng), u(rng), u(rng));
+      k.c = b % 5 == 4 ? no_rolling.pair(0, 0) : frictional.pair(0, 0);
+      ASSERT_TRUE(batch.has_room(1));
+      batch.add(static_cast<std::uint32_t>(100 + b / 3), b % 7 - 1, k.n, k.dn, k.R, k.m, k.cr, k.v, k.w, k.h, k.c);
+      cs.push_back(k);
+    }
+    ASSERT_EQ(batch.size, n);
+    EXPECT_EQ(batch.has_room(1), n < WallBatch::kLanes);
+    batch.evaluate(dt, no_attr);
+    for (int b = 0; b < n; ++b) {
+      const Contact& k = cs[b];
+      ContactKinematics kin;
+      kin.n = k.n;
+      kin.overlap = k.dn;
+      kin.Reff = k.R;
+      kin.meff = k.m;
+      kin.v_rel = k.v;
+      kin.w_rel = k.w;
+      ContactHistory h = k.h;
+      const ContactResult r = ContactModel::evaluate(kin, k.c, dt, no_attr, h);
+      const Vec3 nxF = k.n.cross(r.tangential);
+      const double fs = r.force.norm() + 1e-3, ms = r.roll_torque.norm() + nxF.norm() + 1e-6;
+      expect_close(Vec3(batch.fx[b], batch.fy[b], batch.fz[b]), r.force, fs, "force", b);
+      expect_close(Vec3(batch.nfx[b], batch.nfy[b], batch.nfz[b]), nxF, fs, "n x Ft", b);
+      expect_close(Vec3(batch.mx[b], batch.my[b], batch.mz[b]), r.roll_torque, ms, "rolling torque", b);
+      expect_close(Vec3(batch.sx[b], batch.sy[b], batch.sz[b]), h.shear, h.shear.norm() + 1e-12, "shear", b);
+      expect_close(Vec3(batch.rx[b], batch.ry[b], batch.rz[b]), h.roll, h.roll.norm() + 1e-12, "roll", b);
+      EXPECT_EQ(batch.p[b], static_cast<std::uint32_t>(100 + b / 3));
+      EXPECT_EQ(batch.slot[b], b % 7 - 1);
+      EXPECT_EQ(batch.cr[b], k.cr);
+      (h.shear - k.h.shear).norm() > 0.5 * k.h.shear.norm() && k.h.shear.norm() > 1e-4 ? ++slid : ++stuck;
+      if (k.c.mu_r > 0) (h.roll.norm() < 0.99 * k.h.roll.norm()) ? ++roll_limited : ++roll_free;
+    }
+  }
+  EXPECT_GT(slid, 50);
+  EXPECT_GT(stuck, 50);
+  EXPECT_GT(roll_limited, 50);
+  EXPECT_GT(roll_free, 50);
+}
