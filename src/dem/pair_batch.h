@@ -11,27 +11,61 @@
 
 namespace cs::dem {
 
-struct PairBatch {
+/// What both batches share: the lanes' histories, coefficients and results, and how a lane's law
+/// inputs and outputs are read and written (inlined into the SIMD loops of pair_batch.cpp).
+struct LawLanes {
   static constexpr int kLanes = 64;
   int size = 0;
+  // In and out: the history (shear xyz, roll xyz), updated in place. In: the coefficients.
+  alignas(64) double sx[kLanes], sy[kLanes], sz[kLanes], rx[kLanes], ry[kLanes], rz[kLanes];
+  alignas(64) double Ystar[kLanes], Gstar[kLanes], damping_n[kLanes], damping_t[kLanes], mu[kLanes],
+      mu_r[kLanes];
+  // Out: the force on i, n x Ft (the lever-arm torque is -c n x Ft), the rolling torque on i.
+  alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes];
+  alignas(64) double nfx[kLanes], nfy[kLanes], nfz[kLanes];
+  alignas(64) double mx[kLanes], my[kLanes], mz[kLanes];
+
+  bool full() const { return size == kLanes; }
+  bool has_room(int n) const { return size + n <= kLanes; }
+
+ protected:
+  [[gnu::always_inline]] inline void put_history_and_coefficients(int b, const ContactHistory& h,
+                                                                  const PairCoefficients& c) {
+    sx[b] = h.shear.x(), sy[b] = h.shear.y(), sz[b] = h.shear.z();
+    rx[b] = h.roll.x(), ry[b] = h.roll.y(), rz[b] = h.roll.z();
+    Ystar[b] = c.Ystar, Gstar[b] = c.Gstar, damping_n[b] = c.damping_n, damping_t[b] = c.damping_t;
+    mu[b] = c.mu, mu_r[b] = c.mu_r;
+  }
+  /// Lane b's contact law: ContactModel::evaluate on its kinematics, coefficients and history; the
+  /// results and the new history stored in the lane.
+  [[gnu::always_inline]] inline void apply_law(int b, const ContactKinematicsT<Lane3>& kin, double dt,
+                                               bool forbid_attraction) {
+    PairCoefficients c;
+    c.Ystar = Ystar[b], c.Gstar = Gstar[b], c.damping_n = damping_n[b], c.damping_t = damping_t[b];
+    c.mu = mu[b], c.mu_r = mu_r[b];
+    ContactHistoryT<Lane3> h;
+    h.shear = Lane3(sx[b], sy[b], sz[b]);
+    h.roll = Lane3(rx[b], ry[b], rz[b]);
+    ContactResultT<Lane3> res = ContactModel::evaluate(kin, c, dt, forbid_attraction, h);  // (not const: see
+                                                                                        // contact_model.h)
+    const Lane3 nxF = kin.n.cross(res.tangential);
+    fx[b] = res.force.x(), fy[b] = res.force.y(), fz[b] = res.force.z();
+    nfx[b] = nxF.x(), nfy[b] = nxF.y(), nfz[b] = nxF.z();
+    mx[b] = res.roll_torque.x(), my[b] = res.roll_torque.y(), mz[b] = res.roll_torque.z();
+    sx[b] = h.shear.x(), sy[b] = h.shear.y(), sz[b] = h.shear.z();
+    rx[b] = h.roll.x(), ry[b] = h.roll.y(), rz[b] = h.roll.z();
+  }
+};
+
+struct PairBatch : LawLanes {
   std::uint32_t k[kLanes], i[kLanes], j[kLanes];
-  // In: d = x_i - x_j and |d|^2, radii, masses, v_i - v_j, omega_i, omega_j, the history, and
-  // the pair's coefficients.
+  // In: d = x_i - x_j and |d|^2, radii, masses, v_i - v_j, omega_i, omega_j.
   alignas(64) double dx[kLanes], dy[kLanes], dz[kLanes], r2[kLanes];
   alignas(64) double ri[kLanes], rj[kLanes], mi[kLanes], mj[kLanes];
   alignas(64) double dvx[kLanes], dvy[kLanes], dvz[kLanes];
   alignas(64) double wix[kLanes], wiy[kLanes], wiz[kLanes], wjx[kLanes], wjy[kLanes], wjz[kLanes];
-  alignas(64) double sx[kLanes], sy[kLanes], sz[kLanes], rx[kLanes], ry[kLanes], rz[kLanes];
-  alignas(64) double Ystar[kLanes], Gstar[kLanes], damping_n[kLanes], damping_t[kLanes], mu[kLanes],
-      mu_r[kLanes];
-  // Out: the force on i, n x Ft (the lever-arm torque is -c n x Ft), the rolling torque on i,
-  // the contact radii c_i = R_i - dn/2, c_j; the history (in sx..rz, updated in place).
-  alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes];
-  alignas(64) double nfx[kLanes], nfy[kLanes], nfz[kLanes];
-  alignas(64) double mx[kLanes], my[kLanes], mz[kLanes];
+  // Out: the contact radii c_i = R_i - dn/2, c_j.
   alignas(64) double cri[kLanes], crj[kLanes];
-
-  bool full() const { return size == kLanes; }
 
   /// Stores pair k = (i, j), in contact, in the next lane.
   [[gnu::always_inline]] inline void add(std::uint32_t pk, std::uint32_t pi, std::uint32_t pj, const Vec3& d,
@@ -47,10 +81,7 @@ struct PairBatch {
     dvx[b] = dv.x(), dvy[b] = dv.y(), dvz[b] = dv.z();
     wix[b] = w_i.x(), wiy[b] = w_i.y(), wiz[b] = w_i.z();
     wjx[b] = w_j.x(), wjy[b] = w_j.y(), wjz[b] = w_j.z();
-    sx[b] = h.shear.x(), sy[b] = h.shear.y(), sz[b] = h.shear.z();
-    rx[b] = h.roll.x(), ry[b] = h.roll.y(), rz[b] = h.roll.z();
-    Ystar[b] = c.Ystar, Gstar[b] = c.Gstar, damping_n[b] = c.damping_n, damping_t[b] = c.damping_t;
-    mu[b] = c.mu, mu_r[b] = c.mu_r;
+    put_history_and_coefficients(b, h, c);
   }
 
   /// The contact law on every lane: the kinematics of the pair (Eqs. 18, 19 of the paper for R*
@@ -63,25 +94,14 @@ struct PairBatch {
 /// contact's geometry (normal, overlap, the contact point's velocity against the wall's) and its
 /// history, the same contact law runs on every lane in one SIMD loop (R* = R_i, m* = m_i: the
 /// wall's radius and mass are infinite), and the caller adds the forces back in lane order.
-struct WallBatch {
-  static constexpr int kLanes = 64;
-  int size = 0;
+struct WallBatch : LawLanes {
   std::uint32_t p[kLanes];  // the particle
   int slot[kLanes];         // its wall slot that keeps this contact's history (-1: none)
   // In: the unit normal (wall to particle), the overlap, R* and m*, the contact point's relative
-  // velocity, omega_i, the history, the coefficients; c_i = R_i - dn/2 (the lever arm).
+  // velocity, omega_i; c_i = R_i - dn/2 (the lever arm).
   alignas(64) double nx[kLanes], ny[kLanes], nz[kLanes], overlap[kLanes], reff[kLanes], meff[kLanes];
   alignas(64) double vx[kLanes], vy[kLanes], vz[kLanes], wx[kLanes], wy[kLanes], wz[kLanes];
-  alignas(64) double sx[kLanes], sy[kLanes], sz[kLanes], rx[kLanes], ry[kLanes], rz[kLanes];
-  alignas(64) double Ystar[kLanes], Gstar[kLanes], damping_n[kLanes], damping_t[kLanes], mu[kLanes],
-      mu_r[kLanes];
   alignas(64) double cr[kLanes];
-  // Out: the force on the particle, n x Ft, the rolling torque; the history in sx..rz, in place.
-  alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes];
-  alignas(64) double nfx[kLanes], nfy[kLanes], nfz[kLanes];
-  alignas(64) double mx[kLanes], my[kLanes], mz[kLanes];
-
-  bool has_room(int n) const { return size + n <= kLanes; }
 
   [[gnu::always_inline]] inline void add(std::uint32_t pi, int pslot, const Vec3& n, double dn, double R,
                                          double m, double c_i, const Vec3& v_rel, const Vec3& w,
@@ -92,10 +112,7 @@ struct WallBatch {
     nx[b] = n.x(), ny[b] = n.y(), nz[b] = n.z(), overlap[b] = dn, reff[b] = R, meff[b] = m, cr[b] = c_i;
     vx[b] = v_rel.x(), vy[b] = v_rel.y(), vz[b] = v_rel.z();
     wx[b] = w.x(), wy[b] = w.y(), wz[b] = w.z();
-    sx[b] = h.shear.x(), sy[b] = h.shear.y(), sz[b] = h.shear.z();
-    rx[b] = h.roll.x(), ry[b] = h.roll.y(), rz[b] = h.roll.z();
-    Ystar[b] = c.Ystar, Gstar[b] = c.Gstar, damping_n[b] = c.damping_n, damping_t[b] = c.damping_t;
-    mu[b] = c.mu, mu_r[b] = c.mu_r;
+    put_history_and_coefficients(b, h, c);
   }
 
   /// ContactModel::evaluate on every lane (pair_batch.cpp, vectorised as PairBatch::evaluate).

@@ -48,6 +48,25 @@ Reference one_pair(const Pair& p, double dt, bool no_attr) {
   return out;
 }
 
+// Random draws shared by both tests: vectors in a cube, and histories from none to far beyond the
+// Coulomb and rolling limits.
+struct Draw {
+  std::mt19937_64 rng;
+  std::uniform_real_distribution<double> u{-1.0, 1.0}, pos{0.0, 1.0};
+  explicit Draw(std::uint64_t seed) : rng(seed) {}
+  Vec3 vec(double scale) {
+    const double a = u(rng), b = u(rng), c = u(rng);
+    return scale * Vec3(a, b, c);
+  }
+  ContactHistory history() {
+    ContactHistory h;
+    const double big = pos(rng) < 0.5 ? 1e-6 : 1e-3;
+    h.shear = vec(big);
+    h.roll = vec(big * 10);
+    return h;
+  }
+};
+
 void expect_close(const Vec3& a, const Vec3& b, double scale, const char* what, int lane) {
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(a[k], b[k], 1e-12 * scale + 1e-300) << what << "[" << k << "] on lane " << lane;
@@ -56,8 +75,9 @@ void expect_close(const Vec3& a, const Vec3& b, double scale, const char* what, 
 }  // namespace
 
 TEST(PairBatch, EveryLaneMatchesTheContactLawOnePairAtATime) {
-  std::mt19937_64 rng(12345);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  Draw draw(12345);
+  auto& pos = draw.pos;
+  auto& rng = draw.rng;
   MaterialTable frictional = test::table(0.3, 0.7, 0.6), no_rolling = test::table(0.5, 0.4, 0.0);
   const double dt = 5e-5;
   int slid = 0, stuck = 0, roll_limited = 0, roll_free = 0, pulled = 0;
@@ -72,16 +92,13 @@ TEST(PairBatch, EveryLaneMatchesTheContactLawOnePairAtATime) {
       p.rj = 0.02 + 0.01 * pos(rng);
       p.mi = 4800 * 4.18879 * p.ri * p.ri * p.ri;
       p.mj = 4800 * 4.18879 * p.rj * p.rj * p.rj;
-      const Vec3 dir = Vec3(u(rng), u(rng), u(rng)).normalized();
+      const Vec3 dir = draw.vec(1.0).normalized();
       p.d = dir * (p.ri + p.rj) * (1.0 - 0.01 * pos(rng));  // overlap up to 1 % of the sum of radii
       // Approach or separation up to 2 m/s (fast separation pulls the Hertz-plus-dashpot force below 0).
-      p.dv = 2.0 * Vec3(u(rng), u(rng), u(rng));
-      p.wi = 50.0 * Vec3(u(rng), u(rng), u(rng));
-      p.wj = 50.0 * Vec3(u(rng), u(rng), u(rng));
-      // Histories from none to far beyond the Coulomb and rolling limits.
-      const double big = pos(rng) < 0.5 ? 1e-6 : 1e-3;
-      p.h.shear = big * Vec3(u(rng), u(rng), u(rng));
-      p.h.roll = (big * 10) * Vec3(u(rng), u(rng), u(rng));
+      p.dv = draw.vec(2.0);
+      p.wi = draw.vec(50.0);
+      p.wj = draw.vec(50.0);
+      p.h = draw.history();
       p.c = b % 5 == 4 ? no_rolling.pair(0, 0) : frictional.pair(0, 0);
       batch.add(static_cast<std::uint32_t>(b), b, b + 1, p.d, p.d.squaredNorm(), p.ri, p.rj, p.mi, p.mj, p.dv, p.wi,
                 p.wj, p.h, p.c);
@@ -122,8 +139,9 @@ TEST(PairBatch, EveryLaneMatchesTheContactLawOnePairAtATime) {
 // lane, sticking and sliding, rolling below and at its limit, mu_r = 0; the lane's particle and
 // slot are carried through untouched.
 TEST(WallBatch, EveryLaneMatchesTheContactLawOneContactAtATime) {
-  std::mt19937_64 rng(54321);
-  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.0, 1.0);
+  Draw draw(54321);
+  auto& pos = draw.pos;
+  auto& rng = draw.rng;
   MaterialTable frictional = test::table(0.3, 0.3, 0.6), no_rolling = test::table(0.5, 0.4, 0.0);
   const double dt = 5e-5;
   int slid = 0, stuck = 0, roll_limited = 0, roll_free = 0;
@@ -142,14 +160,12 @@ TEST(WallBatch, EveryLaneMatchesTheContactLawOneContactAtATime) {
       Contact k;
       k.R = 0.02 + 0.01 * pos(rng);
       k.m = 4800 * 4.18879 * k.R * k.R * k.R;
-      k.n = Vec3(u(rng), u(rng), u(rng)).normalized();
+      k.n = draw.vec(1.0).normalized();
       k.dn = 0.01 * k.R * pos(rng);
       k.cr = k.R - 0.5 * k.dn;
-      k.v = 2.0 * Vec3(u(rng), u(rng), u(rng));
-      k.w = 50.0 * Vec3(u(rng), u(rng), u(rng));
-      const double big = pos(rng) < 0.5 ? 1e-6 : 1e-3;
-      k.h.shear = big * Vec3(u(rng), u(rng), u(rng));
-      k.h.roll = (big * 10) * Vec3(u(rng), u(rng), u(rng));
+      k.v = draw.vec(2.0);
+      k.w = draw.vec(50.0);
+      k.h = draw.history();
       k.c = b % 5 == 4 ? no_rolling.pair(0, 0) : frictional.pair(0, 0);
       ASSERT_TRUE(batch.has_room(1));
       batch.add(static_cast<std::uint32_t>(100 + b / 3), b % 7 - 1, k.n, k.dn, k.R, k.m, k.cr, k.v, k.w, k.h, k.c);
