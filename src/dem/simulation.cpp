@@ -804,6 +804,24 @@ void Simulation::compute_forces(AfterForces after) {
   }
 }
 
+[[gnu::always_inline]] inline void Simulation::add_wall_contact(std::size_t i, std::int64_t key, int g, const Vec3& n, double overlap,
+                                  const Vec3& cp, const ContactHistory& hist, const PairCoefficients& c,
+                                  std::int64_t* next_key, int& ns, WallBatch& batch) const {
+  const double ri = p_.radius[i];
+  const double cr = ri - 0.5 * overlap;  // the lever arm c_i
+  const Vec3 v_rel = p_.v[i] + n.cross(cr * p_.omega[i]) - wall_velocity(g, cp);
+  const int slot = ns < kWallSlots ? ns : -1;
+  if (ns < kWallSlots) next_key[ns++] = key;
+  batch.add(static_cast<std::uint32_t>(i), slot, n, overlap, ri, p_.mass[i], cr, v_rel, p_.omega[i], hist, c);
+}
+
+void Simulation::set_wall_slot_keys(std::array<WallContact, kWallSlots>& slots, const std::int64_t* next_key,
+                                    int ns) {
+  // Slots are packed from the front (their histories follow when the batch is evaluated); a slot
+  // past ns only needs its key cleared (a slot whose key is -1 is never read).
+  for (int s = 0; s < kWallSlots; ++s) slots[s].key = s < ns ? next_key[s] : -1;
+}
+
 void Simulation::gather_wall_contacts(std::size_t i, WallBatch& batch) {
   struct Hit {
     std::int64_t key;
@@ -840,17 +858,10 @@ void Simulation::gather_wall_contacts(std::size_t i, WallBatch& batch) {
             hist = slots[s].h;
             break;
           }
-        const double overlap = ri - dist;
-        const double cr = ri - 0.5 * overlap;
-        const Vec3 v_rel = p_.v[i] + P.normal.cross(cr * p_.omega[i]) - wall_velocity(g, xi - dist * P.normal);
-        const int slot = ns < kWallSlots ? ns : -1;
-        if (ns < kWallSlots) next_key[ns++] = key;
-        batch.add(static_cast<std::uint32_t>(i), slot, P.normal, overlap, ri, p_.mass[i], cr, v_rel, p_.omega[i],
-                  hist, *coef_[p_.material[i] * materials_.size() + groups_[g].material]);
+        add_wall_contact(i, key, g, P.normal, ri - dist, xi - dist * P.normal, hist,
+                         *coef_[p_.material[i] * materials_.size() + groups_[g].material], next_key, ns, batch);
       }
-      // Slots are packed from the front (the histories follow when the batch is evaluated); a
-      // slot past ns only needs its key cleared (a slot whose key is -1 is never read).
-      for (int s = 0; s < kWallSlots; ++s) slots[s].key = s < ns ? next_key[s] : -1;
+      set_wall_slot_keys(slots, next_key, ns);
       return;
     }
   }
@@ -954,14 +965,9 @@ void Simulation::gather_wall_contacts(std::size_t i, WallBatch& batch) {
     }
     ContactHistory hist;
     if (slot_of_hit[h] >= 0) hist = old[slot_of_hit[h]].h;
-    const double cr = ri - 0.5 * H.overlap;
-    const Vec3 v_rel = p_.v[i] + H.n.cross(cr * p_.omega[i]) - wall_velocity(H.group, H.cp);
-    const int slot = nslot < kWallSlots ? nslot : -1;
-    if (nslot < kWallSlots) next_key[nslot++] = H.key;
-    batch.add(static_cast<std::uint32_t>(i), slot, H.n, H.overlap, ri, p_.mass[i], cr, v_rel, p_.omega[i], hist,
-              *coef_cache);
+    add_wall_contact(i, H.key, H.group, H.n, H.overlap, H.cp, hist, *coef_cache, next_key, nslot, batch);
   }
-  for (int s = 0; s < kWallSlots; ++s) slots[s].key = s < nslot ? next_key[s] : -1;
+  set_wall_slot_keys(slots, next_key, nslot);
 }
 
 // ---------------------------------------------------------------- stepping

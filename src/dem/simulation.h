@@ -169,6 +169,12 @@ class Simulation {
   /// adds them to the batch (at most kMaxWallHits); the slots' keys are set here, their
   /// histories when the batch is evaluated.
   void gather_wall_contacts(std::size_t i, WallBatch& batch);
+  /// One wall contact of particle i (wall element key, group g, normal n, overlap, contact point cp)
+  /// into the batch, with its history; its key into the next of the ns slots kept.
+  void add_wall_contact(std::size_t i, std::int64_t key, int g, const Vec3& n, double overlap, const Vec3& cp,
+                        const ContactHistory& hist, const PairCoefficients& c, std::int64_t* next_key, int& ns,
+                        WallBatch& batch) const;
+  static void set_wall_slot_keys(std::array<WallContact, kWallSlots>& slots, const std::int64_t* next_key, int ns);
   double max_wall_displacement(double t) const;
   Vec3 minimum_image(Vec3 d) const;
   void wrap(Vec3& x) const;
