@@ -106,6 +106,7 @@ void run_bench(const BenchOptions& o) {
   Simulation sim(s, mats);
   sim.add_wall_group(box);
   st.x_at_build.clear();  // a fresh list for the new engine
+  st.skin_at_build.clear();
   st.contacts.clear();
   sim.load_state(st);
   st = EngineState{};

@@ -271,12 +271,41 @@ void Simulation::rebuild(bool sort_allowed) {
     for (std::size_t k = 0; k < n; ++k) prev[k] = prev_index_[order_[k]];
     prev_index_.swap(prev);
   }
+  assign_skins();
   build_lists(p_.x);
   x0_ = p_.x;
   wall_time_at_build_ = time_;
   ++builds_;
   need_build_ = false;
   build_seconds_ += omp_get_wtime() - t_start;
+}
+
+void Simulation::assign_skins() {
+  // s_i = clamp(|v_i| dt skin_steps, s0, s_cap), s0 = skin/2: a particle at speed |v_i| crosses
+  // its share in skin_steps steps. s_cap keeps a fast particle's reach r_i + r_j + s_i + s_j
+  // within two cells (the scan below) and, on a periodic axis, within half the box (one image).
+  const std::size_t n = p_.size();
+  const double s0 = 0.5 * skin_;
+  double rmax = 0;
+  for (double r : p_.radius) rmax = std::max(rmax, r);
+  double s_cap = s0 * std::max(1.0, settings_.skin_cap);
+  for (int a = 0; a < 3; ++a) {
+    s_cap = std::min(s_cap, cell_size_[a] - rmax);  // 2 rmax + 2 s_cap <= 2 cells
+    if (settings_.periodic[a]) s_cap = std::min(s_cap, 0.25 * box_len_[a] - rmax);
+  }
+  s_cap = std::max(s_cap, s0);
+  const double per_speed = settings_.dt * std::max(0, settings_.skin_steps);
+  sk_.resize(n);
+  inv_sk2_.resize(n);
+  fast_.resize(n);
+  sk_max_ = s0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = std::clamp(p_.v[i].norm() * per_speed, s0, s_cap);
+    sk_[i] = s;
+    inv_sk2_[i] = 1.0 / (s * s);
+    fast_[i] = s > s0;
+    sk_max_ = std::max(sk_max_, s);
+  }
 }
 
 void Simulation::build_lists(const std::vector<Vec3>& xs) {
@@ -333,6 +362,7 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
   wrow_.assign(n + 1, 0);
   std::vector<std::size_t> chunk_pairs(T + 1, 0), chunk_walls(T + 1, 0);
   const double skin = skin_;
+  const double sk_max = sk_max_;
   const bool any_periodic = settings_.periodic[0] || settings_.periodic[1] || settings_.periodic[2];
 
 #pragma omp parallel num_threads(T)
@@ -348,25 +378,33 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
       int k[3];
       cell_coords(xs[i], k);
       const double ri = p_.radius[i];
+      const double si = sk_[i];
+      const bool fast = fast_[i];
       std::uint32_t cnt = 0;
-      // Distinct neighbour cells (periodic wrap may alias when there are < 3 cells).
-      int cells[27];
+      // Distinct neighbour cells, in increasing index (periodic wrap may alias when there are few
+      // cells). A pair of two particles at the base share s0 lies within one cell; a pair with a
+      // fast particle (s_i > s0) is found by the fast one's scan, within two cells.
+      int reach[3] = {1, 1, 1};
+      if (fast)
+        for (int a = 0; a < 3; ++a)
+          reach[a] = std::min(2, static_cast<int>(std::ceil((ri + rmax + si + sk_max) / cell_size_[a])));
+      int cells[125];
       int ncells = 0;
       if (!any_periodic) {
         // In increasing cell index order already (z, then y, then x), no aliasing.
-        for (int z = std::max(0, k[2] - 1); z <= std::min(ncell_[2] - 1, k[2] + 1); ++z)
-          for (int y = std::max(0, k[1] - 1); y <= std::min(ncell_[1] - 1, k[1] + 1); ++y)
-            for (int x = std::max(0, k[0] - 1); x <= std::min(ncell_[0] - 1, k[0] + 1); ++x)
+        for (int z = std::max(0, k[2] - reach[2]); z <= std::min(ncell_[2] - 1, k[2] + reach[2]); ++z)
+          for (int y = std::max(0, k[1] - reach[1]); y <= std::min(ncell_[1] - 1, k[1] + reach[1]); ++y)
+            for (int x = std::max(0, k[0] - reach[0]); x <= std::min(ncell_[0] - 1, k[0] + reach[0]); ++x)
               cells[ncells++] = (z * ncell_[1] + y) * ncell_[0] + x;
       } else {
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
+      for (int dz = -reach[2]; dz <= reach[2]; ++dz)
+        for (int dy = -reach[1]; dy <= reach[1]; ++dy)
+          for (int dx = -reach[0]; dx <= reach[0]; ++dx) {
             int q[3] = {k[0] + dx, k[1] + dy, k[2] + dz};
             bool ok = true;
             for (int a = 0; a < 3; ++a) {
               if (q[a] < 0 || q[a] >= ncell_[a]) {
-                if (settings_.periodic[a]) q[a] = (q[a] + ncell_[a]) % ncell_[a];
+                if (settings_.periodic[a]) q[a] = ((q[a] % ncell_[a]) + ncell_[a]) % ncell_[a];
                 else ok = false;
               }
             }
@@ -378,42 +416,62 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
           }
       std::sort(cells, cells + ncells);
       }
-      for (int m = 0; m < ncells; ++m) {
-        const int c = cells[m];
-        // A cell's particles are listed in increasing index (the counting sort above), and the
-        // half list keeps j > i only: skip a cell whose last particle is <= i, and go straight
-        // to the first j > i in the others.
-        const std::uint32_t e = cell_start_[c + 1];
-        std::uint32_t s = cell_start_[c];
-        if (s == e || order_[e - 1] <= i) continue;
-        while (order_[s] <= i) ++s;
-        for (; s < e; ++s) {
-          const std::uint32_t j = order_[s];
-          const double cut = ri + p_.radius[j] + skin;
-          const Vec3 dij = any_periodic ? minimum_image(xs[i] - xs[j]) : Vec3(xs[i] - xs[j]);
-          if (dij.squaredNorm() < cut * cut) {
-            J.push_back(j);
-            ++cnt;
+      if (!fast) {
+        for (int m = 0; m < ncells; ++m) {
+          const int c = cells[m];
+          // A cell's particles are listed in increasing index (the counting sort above), and
+          // this half of the list keeps j > i only: skip a cell whose last particle is <= i, and
+          // go straight to the first j > i in the others. Fast j: found by j's own scan.
+          const std::uint32_t e = cell_start_[c + 1];
+          std::uint32_t s = cell_start_[c];
+          if (s == e || order_[e - 1] <= i) continue;
+          while (order_[s] <= i) ++s;
+          for (; s < e; ++s) {
+            const std::uint32_t j = order_[s];
+            if (fast_[j]) continue;
+            const double cut = ri + p_.radius[j] + skin;
+            const Vec3 dij = any_periodic ? minimum_image(xs[i] - xs[j]) : Vec3(xs[i] - xs[j]);
+            if (dij.squaredNorm() < cut * cut) {
+              J.push_back(j);
+              ++cnt;
+            }
+          }
+        }
+      } else {
+        // A fast particle lists its pairs with every particle at the base share and with the
+        // fast ones after it (so each pair once); its row may hold j < i.
+        for (int m = 0; m < ncells; ++m) {
+          const int c = cells[m];
+          for (std::uint32_t s = cell_start_[c], e = cell_start_[c + 1]; s < e; ++s) {
+            const std::uint32_t j = order_[s];
+            if (j == i || (fast_[j] && j < i)) continue;
+            const double cut = ri + p_.radius[j] + (si + sk_[j]);
+            const Vec3 dij = any_periodic ? minimum_image(xs[i] - xs[j]) : Vec3(xs[i] - xs[j]);
+            if (dij.squaredNorm() < cut * cut) {
+              J.push_back(j);
+              ++cnt;
+            }
           }
         }
       }
       // Keep each row sorted by j so memory is walked in order.
       std::sort(J.end() - cnt, J.end());
       row_[i + 1] = cnt;
-      // Wall candidates.
+      // Wall candidates: a wall's gap below s_i + s0 (ri + skin for a particle at the base share).
+      const double wall_reach = fast ? ri + (si + 0.5 * skin) : ri + skin;
       std::uint32_t wc = 0;
       for (std::size_t g = 0; g < groups_.size(); ++g) {
         if (!groups_[g].active) continue;
         const WorldGroup& W = world_[g];
         for (std::size_t e = 0; e < W.planes.size(); ++e) {
           const double d = (xs[i] - W.planes[e].point).dot(W.planes[e].normal);
-          if (d < ri + skin) {
+          if (d < wall_reach) {
             Wc.push_back(wall_key(static_cast<int>(g), static_cast<int>(e)));
             ++wc;
           }
         }
         const std::size_t np = W.planes.size();
-        const double reach = ri + skin;
+        const double reach = wall_reach;
         for (std::size_t e = 0; e < W.triangles.size(); ++e) {
           // A particle farther than the reach from the triangle's bounding box along an axis is
           // farther than that from the triangle: no closest point needed (an exact test).
@@ -422,7 +480,7 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
           if ((xs[i].array() <= blo.array() - reach).any() || (xs[i].array() >= bhi.array() + reach).any()) continue;
           const WallTriangle& Tr = W.triangles[e];
           const Vec3 cp = closest_point_on_triangle(xs[i], Tr.a, Tr.b, Tr.c);
-          if ((xs[i] - cp).squaredNorm() < (ri + skin) * (ri + skin)) {
+          if ((xs[i] - cp).squaredNorm() < wall_reach * wall_reach) {
             Wc.push_back(wall_key(static_cast<int>(g), static_cast<int>(np + e)));
             ++wc;
           }
@@ -470,15 +528,19 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
       } else {
         const std::uint32_t oi = prev_index_[i], oj = prev_index_[j];
         if (oi != kNone && oj != kNone && oi < old_n && oj < old_n) {
-          const std::uint32_t a = std::min(oi, oj), b = std::max(oi, oj);
-          const auto first = old_j.begin() + old_row[a], last = old_j.begin() + old_row[a + 1];
-          const auto it = std::lower_bound(first, last, b);
-          if (it != last && *it == b) {
-            h = old_h[it - old_j.begin()];
-            if (oi > oj) {  // orientation flipped: the history is relative to the first particle
-              h.shear = -h.shear;
-              h.roll = -h.roll;
-            }
+          // The old pair sits in row oi (same orientation) or row oj (flipped: the history is
+          // relative to the first particle). Rows are sorted by j.
+          auto find = [&](std::uint32_t a, std::uint32_t b) -> std::int64_t {
+            const auto first = old_j.begin() + old_row[a], last = old_j.begin() + old_row[a + 1];
+            const auto it = std::lower_bound(first, last, b);
+            return it != last && *it == b ? it - old_j.begin() : -1;
+          };
+          if (const std::int64_t q = find(oi, oj); q >= 0) {
+            h = old_h[q];
+          } else if (const std::int64_t r = find(oj, oi); r >= 0) {
+            h = old_h[r];
+            h.shear = -h.shear;
+            h.roll = -h.roll;
           }
         }
       }
@@ -487,7 +549,7 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
     }
   }
   // Per-thread force and torque accumulators (sized here, never in the hot loop).
-  thread_maxd2_.assign(T, 0.0);
+  thread_maxq_.assign(T, 0.0);
   thread_out_.assign(T, 0);
   acc_f_.resize(T);
   acc_t_.resize(T);
@@ -582,9 +644,13 @@ void Simulation::balance_threads(const std::vector<Vec3>& xs) {
   for (int t = 0; t < T; ++t) {
     const std::size_t k_lo = pair_split_[t], k_hi = pair_split_[t + 1];
     if (k_lo >= k_hi) continue;
-    std::uint32_t hi = 0;
-    for (std::size_t k = k_lo; k < k_hi; ++k) hi = std::max(hi, pair_j_[k]);
-    acc_lo_[t] = pair_i_[k_lo];
+    // (rows ascend; a fast particle's row may reach below its i)
+    std::uint32_t lo = pair_i_[k_lo], hi = pair_i_[k_hi - 1];
+    for (std::size_t k = k_lo; k < k_hi; ++k) {
+      lo = std::min(lo, pair_j_[k]);
+      hi = std::max(hi, pair_j_[k]);
+    }
+    acc_lo_[t] = lo;
     acc_hi_[t] = static_cast<std::size_t>(hi) + 1;
   }
   used_lo_.assign(T, 0);
@@ -593,7 +659,7 @@ void Simulation::balance_threads(const std::vector<Vec3>& xs) {
 
 // ---------------------------------------------------------------- forces
 template <bool Periodic>
-[[gnu::always_inline]] inline void Simulation::kick_drift_one(std::size_t i, int kicks, double& maxd2, bool& out) {
+[[gnu::always_inline]] inline void Simulation::kick_drift_one(std::size_t i, int kicks, double& maxq, bool& out) {
   // Velocity Verlet (LIGGGHTS' nve/sphere): v += dt/2 F/m, omega += dt/2 T/I (once to close the
   // last step, once more to open this one: the same two additions as two passes, so the same
   // bits), then x += dt v.
@@ -612,11 +678,11 @@ template <bool Periodic>
   pw[i] = w;
   Vec3 x = px[i] + dt * v;
   if constexpr (!Periodic) {
-    maxd2 = std::max(maxd2, (x - x0_[i]).squaredNorm());
+    maxq = std::max(maxq, (x - x0_[i]).squaredNorm() * inv_sk2_[i]);
     out |= (x.array() < settings_.domain_lo.array()).any() || (x.array() > settings_.domain_hi.array()).any();
   } else {
     wrap(x);
-    maxd2 = std::max(maxd2, minimum_image(x - x0_[i]).squaredNorm());
+    maxq = std::max(maxq, minimum_image(x - x0_[i]).squaredNorm() * inv_sk2_[i]);
     for (int a = 0; a < 3; ++a)
       out |= !settings_.periodic[a] && (x[a] < settings_.domain_lo[a] || x[a] > settings_.domain_hi[a]);
   }
@@ -626,14 +692,14 @@ template <bool Periodic>
 void Simulation::kick_drift() {
   const std::size_t n = p_.size();
   const bool periodic = settings_.periodic[0] || settings_.periodic[1] || settings_.periodic[2];
-  double maxd2 = 0;
+  double maxq = 0;
   bool out = false;
-#pragma omp parallel for schedule(static) num_threads(nt_) reduction(max : maxd2) reduction(|| : out)
+#pragma omp parallel for schedule(static) num_threads(nt_) reduction(max : maxq) reduction(|| : out)
   for (std::size_t i = 0; i < n; ++i) {
-    if (periodic) kick_drift_one<true>(i, 1, maxd2, out);
-    else kick_drift_one<false>(i, 1, maxd2, out);
+    if (periodic) kick_drift_one<true>(i, 1, maxq, out);
+    else kick_drift_one<false>(i, 1, maxq, out);
   }
-  drift_maxd2_ = maxd2;
+  drift_maxq_ = maxq;
   drift_out_ = out;
 }
 
@@ -652,7 +718,7 @@ void Simulation::compute_forces(AfterForces after) {
   const double* mass = p_.mass.data();
   const std::int32_t* mat = p_.material.data();
 
-  std::fill(thread_maxd2_.begin(), thread_maxd2_.end(), 0.0);  // (a thread OpenMP does not start
+  std::fill(thread_maxq_.begin(), thread_maxq_.end(), 0.0);  // (a thread OpenMP does not start
   std::fill(thread_out_.begin(), thread_out_.end(), 0);         //  leaves its entry at zero)
 #pragma omp parallel num_threads(nt_)
   {
@@ -736,7 +802,7 @@ void Simulation::compute_forces(AfterForces after) {
 #pragma omp barrier
     const std::size_t i_lo = balanced ? part_split_[t] : n * t / nth;
     const std::size_t i_hi = balanced ? part_split_[t + 1] : n * (t + 1) / nth;
-    double maxd2 = 0;
+    double maxq = 0;
     bool out = false;
     // Wall contacts go through the contact law a batch at a time too (pair_batch.h); a particle's
     // contacts are never split between two batches, and each particle's wall forces are summed
@@ -787,18 +853,18 @@ void Simulation::compute_forces(AfterForces after) {
       }
     } else if (after == AfterForces::kKickDrift) {
       if (periodic)
-        for (std::size_t i = i_lo; i < i_hi; ++i) kick_drift_one<true>(i, 2, maxd2, out);
+        for (std::size_t i = i_lo; i < i_hi; ++i) kick_drift_one<true>(i, 2, maxq, out);
       else
-        for (std::size_t i = i_lo; i < i_hi; ++i) kick_drift_one<false>(i, 2, maxd2, out);
+        for (std::size_t i = i_lo; i < i_hi; ++i) kick_drift_one<false>(i, 2, maxq, out);
     }
-    thread_maxd2_[t] = maxd2;
+    thread_maxq_[t] = maxq;
     thread_out_[t] = out;
   }
   if (after == AfterForces::kKickDrift) {
-    drift_maxd2_ = 0;
+    drift_maxq_ = 0;
     drift_out_ = false;
     for (int q = 0; q < nt_; ++q) {
-      drift_maxd2_ = std::max(drift_maxd2_, thread_maxd2_[q]);
+      drift_maxq_ = std::max(drift_maxq_, thread_maxq_[q]);
       drift_out_ = drift_out_ || thread_out_[q];
     }
   }
@@ -1019,14 +1085,25 @@ void Simulation::step(std::int64_t nsteps) {
     time_ += settings_.dt;
     update_walls(time_);
     if (drift_out_) remove_out_of_domain();
-    const double maxd = std::sqrt(drift_maxd2_);
-    if (need_build_ || maxd > 0.5 * skin_ || maxd + max_wall_displacement(time_) > skin_) rebuild();
+    // No contact can be missed while every particle has moved less than its share s_i of the skin
+    // (a pair was listed unless its gap exceeded s_i + s_j) and every wall point less than
+    // s0 + (1 - R) s_i, s0 = skin/2, R = max |dx_i| / s_i (a wall was listed unless its gap
+    // exceeded s_i + s0; s_i >= s0, so (2 - R) s0 bounds that for all i).
+    const double R = std::sqrt(drift_maxq_);
+    const double s0 = 0.5 * skin_;
+    if (need_build_ || R > 1 || R * s0 + max_wall_displacement(time_) > 2 * s0) rebuild();
     compute_forces(s + 1 < nsteps ? AfterForces::kKickDrift : AfterForces::kCloseKick);
     ++step_;
   }
 }
 
 // ---------------------------------------------------------------- queries
+std::size_t Simulation::fast_particles() const {
+  std::size_t c = 0;
+  for (std::uint8_t f : fast_) c += f;
+  return c;
+}
+
 std::size_t Simulation::contact_count() const {
   std::size_t c = 0;
   for (std::size_t k = 0; k < pair_j_.size(); ++k) {
@@ -1070,11 +1147,12 @@ Stats Simulation::stats() const {
 
 std::size_t Simulation::bytes_per_particle(int threads) {
   // Particle arrays (x, v, omega, f, torque, radius, mass, 1/m, 1/I, id, material), build
-  // positions, CSR rows (and the previous build's), cell index and order, previous index, build
-  // ids, wall rows, wall slots, one wall candidate (list and build scratch: 2 x 8 B; most
-  // particles have none, those at a wall one to three), and the per-thread force/torque
-  // accumulators.
+  // positions, the skin share (s_i, 1/s_i^2, fast flag), CSR rows (and the previous build's), cell
+  // index and order, previous index, build ids, wall rows, wall slots, one wall candidate (list
+  // and build scratch: 2 x 8 B; most particles have none, those at a wall one to three), and the
+  // per-thread force/torque accumulators.
   return 5 * sizeof(Vec3) + 4 * sizeof(double) + sizeof(std::int64_t) + sizeof(std::int32_t) + sizeof(Vec3) +
+         2 * sizeof(double) + sizeof(std::uint8_t) +
          6 * sizeof(std::uint32_t) + sizeof(std::int64_t) + sizeof(std::uint32_t) +
          kWallSlots * sizeof(WallContact) + 2 * sizeof(std::int64_t) +
          static_cast<std::size_t>(std::max(threads, 1)) * 2 * sizeof(Vec3);
@@ -1106,6 +1184,7 @@ EngineState Simulation::save_state() const {
     }
   } else {
     s.x_at_build = x0_;
+    s.skin_at_build = sk_;
   }
   for (std::size_t k = 0; k < pair_j_.size(); ++k) {
     const ContactHistory& h = pair_h_[k];
@@ -1152,6 +1231,23 @@ void Simulation::load_state(const EngineState& s) {
     for (int a = 0; a < 3; ++a) {
       ncell_[a] = std::min(std::max(1, static_cast<int>(std::floor(box_len_[a] / std::max(cutoff, 1e-12)))), 1 << 10);
       cell_size_[a] = box_len_[a] / ncell_[a];
+    }
+    // The skins of that build (a state without them: skin/2 for every particle, the one skin of
+    // the engines before the per-particle skin).
+    const std::size_t n = p_.size();
+    if (!s.skin_at_build.empty())
+      require(s.skin_at_build.size() == n, "restart state skin_at_build", s.skin_at_build.size(),
+              "does not match the particle count");
+    sk_ = s.skin_at_build.empty() ? std::vector<double>(n, 0.5 * skin_) : s.skin_at_build;
+    inv_sk2_.resize(n);
+    fast_.resize(n);
+    sk_max_ = 0.5 * skin_;
+    for (std::size_t i = 0; i < n; ++i) {
+      require(sk_[i] >= 0.5 * skin_ && std::isfinite(sk_[i]), "restart state skin_at_build", sk_[i],
+              "must be at least half the skin");
+      inv_sk2_[i] = 1.0 / (sk_[i] * sk_[i]);
+      fast_[i] = sk_[i] > 0.5 * skin_;
+      sk_max_ = std::max(sk_max_, sk_[i]);
     }
   }
   update_walls(time_);

@@ -29,6 +29,15 @@ struct Settings {
   Vec3 domain_hi = Vec3(1, 1, 1);        //   (and counted in lost())
   std::array<bool, 3> periodic{false, false, false};
   double skin = -1;                      // Verlet skin [m]; < 0: 0.25 x the largest diameter
+  // Per-particle skin. At each list build a particle gets its own share s_i of the skin, by its
+  // speed: s_i = clamp(|v_i| dt skin_steps, skin/2, skin_cap x skin/2). A pair is listed when its
+  // gap is below s_i + s_j and a wall when below s_i + skin/2; the list is rebuilt once a particle
+  // has moved s_i (or a wall so far that a wall contact could be missed). A falling stream then
+  // no longer sets the build rate for a pile at rest. skin_steps = 0 or skin_cap = 1: one skin.
+  // (On the default rig's fill, 2,500 kg, one thread: 13,765 builds with one skin; 5,521 at
+  // 50 steps and a cap of 4; 3,004 at 200 and 6, the default; results/benchmarks.md, session 14.)
+  int skin_steps = 200;
+  double skin_cap = 6.0;
   bool forbid_attraction = false;        // clamp Fn >= 0
   int threads = 0;                       // 0: OpenMP default
   int sort_every = 20;                   // sort particles by cell every N neighbour rebuilds
@@ -66,6 +75,8 @@ struct EngineState {
   std::int64_t next_id = 0;
   Particles particles;
   std::vector<Vec3> x_at_build;            // positions at the last neighbour build
+  std::vector<double> skin_at_build;       // each particle's share of the skin at that build
+                                           //   (empty: skin/2 for every particle)
   std::vector<SavedContact> contacts;
   std::vector<char> wall_active;           // per wall group
   std::int64_t builds = 0;
@@ -113,6 +124,8 @@ class Simulation {
   /// Wall-clock seconds spent building neighbour lists (engine diagnostics).
   double neighbour_build_seconds() const { return build_seconds_; }
   std::size_t pair_count() const { return pair_i_.size(); }
+  /// Particles whose share of the skin at the last list build exceeds skin/2 (Settings::skin_steps).
+  std::size_t fast_particles() const;
   std::size_t contact_count() const;
   Stats stats() const;
 
@@ -164,7 +177,7 @@ class Simulation {
   /// Opening half kick and drift of every particle (the first step of a step() call).
   void kick_drift();
   template <bool Periodic>
-  void kick_drift_one(std::size_t i, int kicks, double& maxd2, bool& out);
+  void kick_drift_one(std::size_t i, int kicks, double& maxq, bool& out);
   /// Finds particle i's wall contacts, their histories and the contact points' velocities, and
   /// adds them to the batch (at most kMaxWallHits); the slots' keys are set here, their
   /// histories when the batch is evaluated.
@@ -188,6 +201,12 @@ class Simulation {
   double time_ = 0;
   std::int64_t step_ = 0, next_id_ = 0, builds_ = 0, lost_ = 0;
   double skin_ = 0, wall_reach_ = 0;
+  // Per-particle skin (Settings::skin_steps): each particle's share s_i at the last build, 1/s_i^2,
+  // whether s_i exceeds skin/2 ("fast"), and the largest s_i.
+  std::vector<double> sk_, inv_sk2_;
+  std::vector<std::uint8_t> fast_;
+  double sk_max_ = 0;
+  void assign_skins();
   bool need_build_ = true;
   double wall_time_at_build_ = 0;
   Vec3 box_len_;
@@ -221,11 +240,11 @@ class Simulation {
   bool dt_checked_ = false;
   double build_seconds_ = 0;
   bool forces_valid_ = false;
-  // From the last drift: the largest squared displacement since the list build, and whether a
-  // particle left the domain.
-  double drift_maxd2_ = 0;
+  // From the last drift: the largest (|x_i - x_i at build| / s_i)^2, and whether a particle left
+  // the domain.
+  double drift_maxq_ = 0;
   bool drift_out_ = false;
-  std::vector<double> thread_maxd2_;  // per thread, combined after the force pass
+  std::vector<double> thread_maxq_;  // per thread, combined after the force pass
   std::vector<char> thread_out_;
   std::vector<const PairCoefficients*> coef_;
   int nt_ = 1;

@@ -62,6 +62,7 @@ ThroughputBench measure_throughput(const HoldExperiment& h, int threads, std::si
   sim.add_wall_group(box);
   dem::EngineState st = settle.save_state();
   st.x_at_build.clear();
+  st.skin_at_build.clear();
   st.contacts.clear();
   sim.load_state(st);
   sim.step(1);

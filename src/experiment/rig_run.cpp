@@ -238,6 +238,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
     if (removes) {
       fresh = *restart;
       fresh.x_at_build.clear();
+      fresh.skin_at_build.clear();
       restart = &fresh;
     }
     sim.load_state(*restart);

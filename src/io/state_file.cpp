@@ -1,7 +1,8 @@
 // cargoslip io: restart files (EngineState <-> HDF5), exact doubles, atomic write.
 // Layout: root attributes format="cargoslip-state", version, time, step, next_id, builds,
 // wall_time_at_build, lost; group /particles (x, v, omega, f, torque: N x 3; radius, mass,
-// inv_mass, inv_inertia: N; id int64; material int32); /x_at_build (M x 3);
+// inv_mass, inv_inertia: N; id int64; material int32); /x_at_build (M x 3); optional
+// /skin_at_build (M: each particle's share of the skin at that build; absent: skin/2 for all);
 // /contacts (a, b: K int64; history: K x 6 = shear xyz, roll xyz); /wall_active (uint8);
 // optional /attachment (uint8 bytes: a checkpoint's sequence state, JSON).
 #include "io/state_file.h"
@@ -47,6 +48,7 @@ void save_state(const fs::path& path, const EngineState& s, const std::string& a
       h5::write_int32(g, "material", p.material.data(), p.material.size());
     }
     h5::write_vec3(f, "x_at_build", s.x_at_build);
+    if (!s.skin_at_build.empty()) h5::write_vector(f, "skin_at_build", s.skin_at_build);
     {
       h5::Handle g = h5::create_group(f, "contacts");
       const std::size_t k = s.contacts.size();
@@ -114,6 +116,7 @@ EngineState load_state(const fs::path& path, std::string* attachment) {
     if (!ok) throw InputError(where + ": particle arrays differ in length");
   }
   s.x_at_build = h5::read_vec3(f, "x_at_build", where);
+  if (h5::exists(f, "skin_at_build")) s.skin_at_build = h5::read_doubles(f, "skin_at_build", 0, where);
   {
     h5::Handle g = h5::open_group(f, "contacts");
     auto a = h5::read_int64(g, "a", where);

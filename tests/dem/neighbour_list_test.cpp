@@ -36,13 +36,22 @@ Count brute_force_contacts(const Particles& p, const Settings& s) {
   return c;
 }
 
-void check_list_complete(bool periodic_x, int threads) {
+// `stream`: the upper half of the lattice thrown down at 4-8 m/s onto the lower half at rest, so
+// that at each build some particles get a skin share above skin/2 (Settings::skin_steps) and some
+// the base share: the pairs between the two kinds are found by the fast particle's wider scan.
+void check_list_complete(bool periodic_x, int threads, bool stream = false) {
   Settings s = test::box_settings(5e-5);
   s.domain_lo = Vec3(-0.3, -0.3, -0.05);
   s.domain_hi = Vec3(0.3, 0.3, 1.0);
   s.periodic[0] = periodic_x;
   s.threads = threads;
   s.sort_every = 3;  // re-sort often: the list build must not rely on a recent sort
+  // The stream's particles at the largest share the engine allows (a pair's reach two cells)
+  // from ~1.8 m/s up, so that many pairs are listed, and close, beyond one cell.
+  if (stream) {
+    s.skin_steps = 400;
+    s.skin_cap = 8;
+  }
   Simulation sim(s, test::table(0.3, 0.5, 0.1));
   sim.add_wall_group(test::floor_plane(0.0));
   std::mt19937_64 rng(7);
@@ -57,11 +66,17 @@ void check_list_complete(bool periodic_x, int threads) {
         const Vec3 x(x0 + 0.05 * ix + 0.001 * u(rng), -0.2 + 0.05 * iy + 0.001 * u(rng),
                      0.03 + 0.05 * iz + 0.001 * u(rng));
         const double r = 0.02 + 0.004 * u(rng);
-        sim.add_particle(x, Vec3(1.5 * u(rng), 1.5 * u(rng), 2.0 * u(rng)), Vec3::Zero(), r, 0);
+        Vec3 v(1.5 * u(rng), 1.5 * u(rng), 2.0 * u(rng));
+        if (stream) v = iz < 5 ? Vec3::Zero() : Vec3(0.5 * u(rng), 0.5 * u(rng), -6.0 + 2.0 * u(rng));
+        sim.add_particle(x, v, Vec3::Zero(), r, 0);
       }
-  std::size_t max_contacts = 0, seam = 0;
+  std::size_t max_contacts = 0, seam = 0, builds_with_both = 0;
   for (int step = 0; step < 4000; ++step) {
+    const std::int64_t builds = sim.neighbour_builds();
     sim.step();
+    if (sim.neighbour_builds() != builds && sim.fast_particles() > 0 &&
+        sim.fast_particles() < sim.particles().size())
+      ++builds_with_both;
     const std::size_t listed = sim.contact_count();
     const Count all = brute_force_contacts(sim.particles(), s);
     ASSERT_EQ(listed, all.contacts) << "step " << step << ": the list misses " << all.contacts - listed
@@ -74,6 +89,7 @@ void check_list_complete(bool periodic_x, int threads) {
   EXPECT_GT(sim.neighbour_builds(), 30);
   EXPECT_GT(max_contacts, 200u);
   if (periodic_x) EXPECT_GT(seam, 1000u);
+  if (stream) EXPECT_GT(builds_with_both, 10u);  // fast and base-share particles in one list
 }
 
 }  // namespace
@@ -81,3 +97,9 @@ void check_list_complete(bool periodic_x, int threads) {
 TEST(NeighbourList, MissesNoContactInAFallingPile) { check_list_complete(false, 1); }
 
 TEST(NeighbourList, MissesNoContactAcrossAPeriodicSideOnTwoThreads) { check_list_complete(true, 2); }
+
+TEST(NeighbourList, MissesNoContactWhereAFastStreamHitsAPileAtRest) { check_list_complete(false, 1, true); }
+
+TEST(NeighbourList, MissesNoContactWhereAFastStreamHitsAPileAcrossAPeriodicSide) {
+  check_list_complete(true, 2, true);
+}

@@ -120,3 +120,26 @@ TEST(Restart, StateSavedRightAfterAnInsertionKeepsTheHistories) {
   b.step(3000);
   expect_same_particles(a, b);
 }
+
+TEST(Restart, FastParticlesKeepTheirSkinSharesThroughARestart) {
+  // Particles thrown at the bed get a larger share of the skin at a build (Settings::skin_steps);
+  // a state saved between builds carries those shares, and the continued run reproduces the list
+  // and the run bit for bit.
+  MaterialTable t = test::table(0.3, 0.7, 0.6);
+  auto bed = settled_bed(t);
+  Simulation& a = *bed;
+  for (int q = 0; q < 12; ++q)
+    a.add_particle(Vec3(0.05 + 0.03 * q, 0.15, 0.55), Vec3(0, 0, -9.0), Vec3::Zero(), 0.02, 0);
+  a.step(40);
+  ASSERT_GT(a.fast_particles(), 0u);
+  const EngineState mid = a.save_state();
+  ASSERT_FALSE(mid.x_at_build.empty());  // saved between builds: the saved list is rebuilt as it was
+  ASSERT_EQ(mid.skin_at_build.size(), mid.particles.size());
+  a.step(3000);
+
+  auto run_b = loaded(t, mid);
+  Simulation& b = *run_b;
+  b.step(3000);
+  expect_same_particles(a, b);
+  EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds());
+}

@@ -227,3 +227,44 @@ TEST(BadInput, MissingOrCorruptStl) {
   EXPECT_NE(msg(bad).find("truncated"), std::string::npos);
   fs::remove(bad);
 }
+
+namespace {
+// Spheres thrown at a floor at 4 m/s from staggered heights (one sphere per 10 cm, no pair
+// contacts), each at the largest share of the skin the engine allows: a wall is listed for a
+// particle when its gap is below s_i + skin/2, so a floor first seen farther away than skin must
+// still be listed before the sphere reaches it. Returns the worst relative error of the rebound
+// speed against e (Hertz-Mindlin's restitution does not depend on the speed).
+double worst_rebound_error(bool mesh, double e) {
+  Settings s = test::box_settings(5e-5, Vec3::Zero());
+  s.skin_steps = 400;
+  s.skin_cap = 8;
+  Simulation sim(s, test::table(e, 0.5, 0.0));
+  if (mesh) {
+    WallGroup g;
+    g.name = "floor";
+    g.material = 1;
+    g.add_polygon({Vec3(-1.5, -1.5, 0), Vec3(1.5, -1.5, 0), Vec3(1.5, 1.5, 0), Vec3(-1.5, 1.5, 0)});
+    sim.add_wall_group(g);
+  } else {
+    sim.add_wall_group(test::floor_plane());
+  }
+  const double r = 0.025, v = 4.0;
+  const int n = 24;
+  for (int q = 0; q < n; ++q)
+    sim.add_particle(Vec3(-1.2 + 0.1 * q, 0, r + 0.004 + 0.0025 * q), Vec3(0, 0, -v), Vec3::Zero(), r, 0);
+  sim.step(1);
+  EXPECT_EQ(sim.fast_particles(), static_cast<std::size_t>(n));  // the case under test
+  sim.step(600);  // 30 ms: every sphere has hit the floor and left it
+  double worst = 0;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    EXPECT_GT(sim.particles().x[i].z(), r) << "particle " << sim.particles().id[i];
+    worst = std::max(worst, std::abs(sim.particles().v[i].z() / v - e) / e);
+  }
+  return worst;
+}
+}  // namespace
+
+TEST(Walls, FastSpheresSeeTheFloorInTimeAtTheLargestSkinShare) {
+  EXPECT_LT(worst_rebound_error(false, 0.5), 0.05);
+  EXPECT_LT(worst_rebound_error(true, 0.5), 0.05);
+}

@@ -34,6 +34,7 @@ static EngineState make_state() {
     s.particles.f.back() = r3();
     s.particles.torque.back() = r3();
     s.x_at_build.push_back(r3());
+    s.skin_at_build.push_back(0.00625 * (1 + std::abs(u(rng))));
   }
   s.particles.x[3] = Vec3(-0.0, std::numeric_limits<double>::denorm_min(), std::nextafter(1.0, 2.0));
   for (int k = 0; k < 40; ++k) {
@@ -76,6 +77,7 @@ TEST(StateFile, RoundTripIsBitForBit) {
     EXPECT_TRUE(same_bits(p.inv_mass[i], q.inv_mass[i]));
     EXPECT_TRUE(same_bits(p.inv_inertia[i], q.inv_inertia[i]));
     EXPECT_TRUE(same_bits(s.x_at_build[i], t.x_at_build[i]));
+    EXPECT_TRUE(same_bits(s.skin_at_build[i], t.skin_at_build[i]));
   }
   EXPECT_EQ(p.id, q.id);
   EXPECT_EQ(p.material, q.material);
