@@ -65,6 +65,16 @@ void expect_same_particles(const Simulation& a, const Simulation& b) {
     }
   }
 }
+
+// `a` stepped on from `mid` (a state it saved just now) and a fresh engine loaded from `mid`,
+// stepped alike: the same particles to the last bit, after the same list builds.
+void expect_continuation_bit_for_bit(const MaterialTable& t, Simulation& a, const EngineState& mid) {
+  a.step(3000);
+  auto b = loaded(t, mid);
+  b->step(3000);
+  expect_same_particles(a, *b);
+  EXPECT_EQ(a.neighbour_builds(), b->neighbour_builds());
+}
 }  // namespace
 
 TEST(Restart, SavedStateContinuesBitForBit) {
@@ -73,13 +83,7 @@ TEST(Restart, SavedStateContinuesBitForBit) {
   Simulation& a = *bed;
   const EngineState mid = a.save_state();
   ASSERT_FALSE(mid.contacts.empty());
-  a.step(3000);
-
-  auto run_b = loaded(t, mid);
-  Simulation& b = *run_b;
-  b.step(3000);
-  expect_same_particles(a, b);
-  EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds());
+  expect_continuation_bit_for_bit(t, a, mid);
 }
 
 TEST(Restart, DroppingTheHistoryChangesTheRun) {
@@ -110,15 +114,8 @@ TEST(Restart, StateSavedRightAfterAnInsertionKeepsTheHistories) {
   ASSERT_TRUE(mid.x_at_build.empty());  // the case under test: the list is due for a build
   ASSERT_FALSE(mid.contacts.empty());
   // Saved again straight after a load (before any step), the histories are still there.
-  {
-      EXPECT_EQ(loaded(t, mid)->save_state().contacts.size(), mid.contacts.size());
-  }
-  a.step(3000);
-
-  auto run_b = loaded(t, mid);
-  Simulation& b = *run_b;
-  b.step(3000);
-  expect_same_particles(a, b);
+  EXPECT_EQ(loaded(t, mid)->save_state().contacts.size(), mid.contacts.size());
+  expect_continuation_bit_for_bit(t, a, mid);
 }
 
 TEST(Restart, FastParticlesKeepTheirSkinSharesThroughARestart) {
@@ -135,11 +132,5 @@ TEST(Restart, FastParticlesKeepTheirSkinSharesThroughARestart) {
   const EngineState mid = a.save_state();
   ASSERT_FALSE(mid.x_at_build.empty());  // saved between builds: the saved list is rebuilt as it was
   ASSERT_EQ(mid.skin_at_build.size(), mid.particles.size());
-  a.step(3000);
-
-  auto run_b = loaded(t, mid);
-  Simulation& b = *run_b;
-  b.step(3000);
-  expect_same_particles(a, b);
-  EXPECT_EQ(a.neighbour_builds(), b.neighbour_builds());
+  expect_continuation_bit_for_bit(t, a, mid);
 }
