@@ -232,8 +232,9 @@ void Simulation::wrap(Vec3& x) const {
 void Simulation::rebuild(bool sort_allowed) {
   const double t_start = omp_get_wtime();
   const std::size_t n = p_.size();
-  double rmax = 0;
-  for (double r : p_.radius) rmax = std::max(rmax, r);
+  rmax_ = 0;
+  for (double r : p_.radius) rmax_ = std::max(rmax_, r);
+  const double rmax = rmax_;
   if (skin_ <= 0) skin_ = settings_.skin > 0 ? settings_.skin : (rmax > 0 ? 0.5 * rmax : 1e-3);
   const double cutoff = 2 * rmax + skin_;
   for (int a = 0; a < 3; ++a) {
@@ -286,8 +287,7 @@ void Simulation::assign_skins() {
   // within two cells (the scan below) and, on a periodic axis, within half the box (one image).
   const std::size_t n = p_.size();
   const double s0 = 0.5 * skin_;
-  double rmax = 0;
-  for (double r : p_.radius) rmax = std::max(rmax, r);
+  const double rmax = rmax_;
   double s_cap = s0 * std::max(1.0, settings_.skin_cap);
   for (int a = 0; a < 3; ++a) {
     s_cap = std::min(s_cap, cell_size_[a] - rmax);  // 2 rmax + 2 s_cap <= 2 cells
@@ -310,8 +310,7 @@ void Simulation::assign_skins() {
 
 void Simulation::build_lists(const std::vector<Vec3>& xs) {
   const std::size_t n = p_.size();
-  double rmax = 0;
-  for (double r : p_.radius) rmax = std::max(rmax, r);
+  const double rmax = rmax_;  // (set by rebuild or load_state)
   auto cell_coords = [&](const Vec3& x, int* k) {
     for (int a = 0; a < 3; ++a)
       k[a] = std::clamp(static_cast<int>(std::floor((x[a] - settings_.domain_lo[a]) / cell_size_[a])), 0,
@@ -457,8 +456,9 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
       // Keep each row sorted by j so memory is walked in order.
       std::sort(J.end() - cnt, J.end());
       row_[i + 1] = cnt;
-      // Wall candidates: a wall's gap below s_i + s0 (ri + skin for a particle at the base share).
-      const double wall_reach = fast ? ri + (si + 0.5 * skin) : ri + skin;
+      // Wall candidates: a wall's gap below s_i + s0 (ri + skin for a particle at the base share:
+      // s0 + s0 is skin exactly).
+      const double wall_reach = ri + (si + 0.5 * skin);
       std::uint32_t wc = 0;
       for (std::size_t g = 0; g < groups_.size(); ++g) {
         if (!groups_[g].active) continue;
@@ -1224,8 +1224,9 @@ void Simulation::load_state(const EngineState& s) {
     x0_ = s.x_at_build;
     reconstruct_ = true;
     // The skin and cell grid must be those of the saved run.
-    double rmax = 0;
-    for (double r : p_.radius) rmax = std::max(rmax, r);
+    rmax_ = 0;
+    for (double r : p_.radius) rmax_ = std::max(rmax_, r);
+    const double rmax = rmax_;
     skin_ = settings_.skin > 0 ? settings_.skin : (rmax > 0 ? 0.5 * rmax : 1e-3);
     const double cutoff = 2 * rmax + skin_;
     for (int a = 0; a < 3; ++a) {

@@ -201,6 +201,7 @@ class Simulation {
   double time_ = 0;
   std::int64_t step_ = 0, next_id_ = 0, builds_ = 0, lost_ = 0;
   double skin_ = 0, wall_reach_ = 0;
+  double rmax_ = 0;  // the largest radius, at the last build (or load_state)
   // Per-particle skin (Settings::skin_steps): each particle's share s_i at the last build, 1/s_i^2,
   // whether s_i exceeds skin/2 ("fast"), and the largest s_i.
   std::vector<double> sk_, inv_sk2_;
