@@ -10,11 +10,12 @@ seeds at (0.7, 0.6), dt = 5e-5 s), and prints markdown:
 
 - the shear angle (alpha1 + alpha2) / 2, the repose angle (beta1 + beta2) / 2 and the mass left in
   the middle chamber at each (mu_s, mu_r): the numbers behind the heat maps (the paper's Figure 10);
-- the grid points ranked by chi2 against the measured angles, twice: with the measured file's
-  uncertainties only (what grid.json's best match uses), and with the simulation's replicate
-  scatter added in quadrature, sigma^2 = sigma_measured^2 + sd_replicates^2 (the calibration's
-  objective counts it too); and the points whose chi2 over the four angles lies within
-  chi2_{4, 0.95} = 9.49 of the best, the grid's own picture of the region the angles allow.
+- the grid points ranked by chi2 under four objectives: all eight targets or the four angles
+  with the measured file's uncertainties only (the first is grid.json's best match), and the
+  angles (with and without the mass and discharge time) with the simulation's replicate scatter
+  added in quadrature, sigma^2 = sigma_measured^2 + sd_replicates^2 (the calibration's objective
+  counts it too); and the points whose chi2 over the four angles, replicate scatter added, lies
+  within chi2_{4, 0.95} = 9.49 of the best: the grid's own picture of the region the angles allow.
 """
 import csv
 import math
@@ -36,7 +37,7 @@ def load_grid(path):
             if r["status"] != "ok":
                 continue
             grid[(round(float(r["mu_s"]), 2), round(float(r["mu_r"]), 2))] = {
-                k: float(r[k]) for k in ANGLES + EXTRA + ("wall_seconds",)
+                k: float(r[k]) for k in ANGLES + EXTRA
             }
     return grid
 
@@ -109,16 +110,18 @@ def main():
         ("angles and retained mass and discharge time, replicate sd added",
          list(ANGLES) + ["middle_mass_kg", "discharge_time_s"], rep),
     ]
-    print("| objective | best point (chi2) | 2nd | 3rd | truth (0.7, 0.6): chi2, rank |")
+    print(f"| objective | best point (chi2) | 2nd | 3rd | truth {tp}: chi2, rank |")
     print("|---|---|---|---|---|")
+    ranks = []
     for name, keys, r in rankings:
         ranked = sorted((chi2(p, measured, keys, r), key) for key, p in grid.items())
+        ranks.append(ranked)
         top = [f"({k[0]:.1f}, {k[1]:.1f}) {c:.1f}" for c, k in ranked[:3]]
         tr = [(i + 1, c) for i, (c, k) in enumerate(ranked) if k == tp]
         tcell = f"{tr[0][1]:.1f}, {tr[0][0]} of {len(ranked)}" if tr else "not run"
         print(f"| {name} | " + " | ".join(top) + f" | {tcell} |")
 
-    ranked = sorted((chi2(p, measured, ANGLES, rep), key) for key, p in grid.items())
+    ranked = ranks[2]  # the four angles, replicate scatter added
     c0 = ranked[0][0]
     inside = sorted(k for c, k in ranked if c <= c0 + CHI2_4_95)
     print(f"\nGrid points whose four-angle chi2 (replicate sd added) lies within chi2_(4, 0.95) = "
