@@ -90,7 +90,7 @@ def main():
     values = [round(0.1 * i, 2) for i in range(1, 10)]
     tp = (truth.get("mu_s"), truth.get("mu_r"))
 
-    print(f"From `{os.path.relpath(path, ROOT)}`: {len(grid)} of 81 points `ok`.\n")
+    print(f"From `{os.path.relpath(path, ROOT)}`: {len(grid)} of {len(values) ** 2} points `ok`.\n")
     print("Shear angle (alpha1 + alpha2) / 2 [deg]:\n")
     print(table(grid, values, lambda p: f"{(p['alpha1'] + p['alpha2']) / 2:.1f}", "shear"))
     print("\nRepose angle (beta1 + beta2) / 2 [deg]:\n")
@@ -100,7 +100,7 @@ def main():
 
     print(f"\nReplicate scatter at the default dt ({nrep} seeds at (0.7, 0.6), "
           "results/rig/dt_study_rig-default.csv): " +
-          ", ".join(f"{k} {rep[k]:.2f}" for k in ANGLES + ("middle_mass_kg", "discharge_time_s")) + ".\n")
+          ", ".join(f"{k} {sd:.2f}" for k, sd in rep.items()) + ".\n")
 
     all_keys = [k for k in ANGLES + EXTRA if k in measured]
     rankings = [
