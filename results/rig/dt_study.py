@@ -3,7 +3,8 @@
 deviation of each outcome, and the shift of each dt's mean from the smallest dt's mean in
 units of the pooled replicate scatter sqrt((sd_ref^2 + sd_dt^2) / 2), or the one sd there is
 where a time step has a single run (|shift| <= 1: the time step moves the outcome by less than
-one run's scatter).
+one run's scatter), with its t value (the difference over its standard error, Welch) where both
+steps have two runs or more.
 
 A second table uses the rig's mirror symmetry (geometry and feed are symmetric about x = 0, so
 alpha1 and alpha2 are two samples of one shear angle, beta1 and beta2 of one repose angle): per
@@ -48,7 +49,8 @@ def stats(v):
     return m, sd
 dts = sorted(by)
 ref = {k: stats([r[k] for r in by[dts[0]] if r.get(k) is not None]) for k in keys}
-print("| dt [s] | runs | " + " | ".join(f"{k} mean ± sd (shift / sd_pooled)" for k in keys) + " | wall s (mean) |")
+ref_n = {k: len([r for r in by[dts[0]] if r.get(k) is not None]) for k in keys}
+print("| dt [s] | runs | " + " | ".join(f"{k} mean ± sd (shift / sd_pooled; t)" for k in keys) + " | wall s (mean) |")
 print("|---|---|" + "---|" * len(keys) + "---|")
 for dt in dts:
     cells = []
@@ -59,7 +61,12 @@ for dt in dts:
         sds = [x for x in (ref[k][1], sd) if not math.isnan(x)]
         pooled = math.sqrt(sum(x * x for x in sds) / len(sds)) if sds else float("nan")
         shift = (m - ref[k][0]) / pooled if pooled > 0 else float("nan")
-        cells.append(f"{m:.3f} ± {sd:.3f} " + ("(reference)" if dt == dts[0] else f"({shift:+.2f})"))
+        # t: the difference of the two means over its standard error (Welch), where both steps
+        # have two runs or more.
+        n, n0 = len([r for r in by[dt] if r.get(k) is not None]), ref_n[k]
+        se = math.sqrt(sd * sd / n + ref[k][1] ** 2 / n0) if n > 1 and n0 > 1 else float("nan")
+        t = f"; t = {(m - ref[k][0]) / se:+.1f}" if se > 0 else ""
+        cells.append(f"{m:.3f} ± {sd:.3f} " + ("(reference)" if dt == dts[0] else f"({shift:+.2f}{t})"))
     wall = sum(r["wall_s"] for r in by[dt]) / len(by[dt])
     print(f"| {dt:g} | {len(by[dt])} | " + " | ".join(cells) + f" | {wall:.1f} |")
 

@@ -15,5 +15,5 @@
 set -uo pipefail
 cd "$(dirname "$0")/../../.."
 BIN=${CARGOSLIP_BIN:-build/cargoslip}
-exec "$BIN" grid experiments/rig.toml --measured experiments/measured/rig-default.toml --seed 1 \
+exec "$BIN" grid experiments/rig-dt5e-5.toml --measured experiments/measured/rig-default.toml --seed 1 \
   --jobs "${JOBS:-2}" --threads "${THREADS:-1}" --db "${DB:-results/calibration/grid-rig-default.h5}" --out results/calibration/grid-rig-default/result

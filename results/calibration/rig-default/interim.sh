@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../../.."
 BIN=${CARGOSLIP_BIN:-build/cargoslip}
-"$BIN" calibrate experiments/measured/rig-default.toml --experiment experiments/rig.toml --seed 101 \
+"$BIN" calibrate experiments/measured/rig-default.toml --experiment experiments/rig-dt5e-5.toml --seed 101 \
   --db "${DB:-results/calibration/rig-default.h5}" --budget "${BUDGET_EXTRAS:-15}" --from-database \
   --out results/calibration/rig-default/interim-angles+extras
 exec /usr/bin/python3 scripts/plot_calibration.py regions results/calibration/rig-default/regions-interim.png \
