@@ -55,7 +55,8 @@ print("|---|---|" + "---|" * len(keys) + "---|")
 for dt in dts:
     cells = []
     for k in keys:
-        m, sd = stats([r[k] for r in by[dt] if r.get(k) is not None])
+        vals = [r[k] for r in by[dt] if r.get(k) is not None]
+        m, sd = stats(vals)
         # The pooled replicate scatter of the two time steps; where one of them has a single run,
         # the other's scatter alone.
         sds = [x for x in (ref[k][1], sd) if not math.isnan(x)]
@@ -63,7 +64,7 @@ for dt in dts:
         shift = (m - ref[k][0]) / pooled if pooled > 0 else float("nan")
         # t: the difference of the two means over its standard error (Welch), where both steps
         # have two runs or more.
-        n, n0 = len([r for r in by[dt] if r.get(k) is not None]), ref_n[k]
+        n, n0 = len(vals), ref_n[k]
         se = math.sqrt(sd * sd / n + ref[k][1] ** 2 / n0) if n > 1 and n0 > 1 else float("nan")
         t = f"; t = {(m - ref[k][0]) / se:+.1f}" if se > 0 else ""
         cells.append(f"{m:.3f} ± {sd:.3f} " + ("(reference)" if dt == dts[0] else f"({shift:+.2f}{t})"))

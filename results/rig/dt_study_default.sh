@@ -10,8 +10,8 @@
 # rig-default_dt1e-5_*, rig-default_dt2e-5_*, rig-default_mus0.7_mur0.6_seed{1,2}_*,
 # rig-default_mus0.7_mur0.6_seed4_2threads_summary.json in results/rig/ and
 # ../liggghts/summaries/default-cargoslip-np1-t1-seed3.json (see README.md for their commands).
-# Session 19 (engine of session 14, binary of 84239e0, one thread each, two at once), kept in
-# dt_study_rig-default_session19/ as dt_study.sh names them:
+# Session 19 (engine of session 14, 4bb4009; binary built at f8e9ef5; one thread each, two at
+# once), kept in dt_study_rig-default_session19/ as dt_study.sh names them:
 #   results/rig/dt_study.sh experiments/rig.toml "1e-4" "1 2 ... 12" DIR 1
 #   results/rig/dt_study.sh experiments/rig.toml "5e-5" "5 6 7 8 9" DIR 1
 # and session 14's timing run of seed 4 at 5e-5 s on two threads
