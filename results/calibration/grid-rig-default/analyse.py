@@ -5,8 +5,8 @@
 
 GRID_CSV defaults to result/grid.csv beside this script (interim/grid.csv works too: points not
 run are blank). Reads nothing else but the measured file experiments/measured/rig-default.toml and
-the time-step study's replicates at the default dt (results/rig/dt_study_rig-default.csv, four
-seeds at (0.7, 0.6), dt = 5e-5 s), and prints markdown:
+the time-step study's replicates at the grid's dt (results/rig/dt_study_rig-default.csv, four
+seeds at (0.7, 0.6), dt = 5e-5 s: REPLICATE_SEEDS), and prints markdown:
 
 - the shear angle (alpha1 + alpha2) / 2, the repose angle (beta1 + beta2) / 2 and the mass left in
   the middle chamber at each (mu_s, mu_r): the numbers behind the heat maps (the paper's Figure 10);
@@ -50,11 +50,18 @@ def load_measured(path):
     return out, m.get("truth", {})
 
 
-def replicate_sd(path, dt=5e-5):
+# The replicates this analysis was made with (session 18): the time-step study's four seeds at
+# 5e-5 s of sessions 1-6. Session 19 added seeds 5-9 at 5e-5 s to that csv; they are not used
+# here, so that the committed analysis.md stays what this script prints (with all nine the
+# replicate sds grow and the four-angle region holds 27 points instead of 14: grid README).
+REPLICATE_SEEDS = (1, 2, 3, 4)
+
+
+def replicate_sd(path, dt=5e-5, seeds=REPLICATE_SEEDS):
     rows = []
     with open(path, newline="") as f:
         for r in csv.DictReader(f):
-            if r["status"] == "ok" and abs(float(r["dt"]) - dt) < 1e-12:
+            if r["status"] == "ok" and abs(float(r["dt"]) - dt) < 1e-12 and int(r["seed"]) in seeds:
                 rows.append(r)
     sd = {}
     for k in ANGLES + ("middle_mass_kg", "discharge_time_s"):
@@ -98,7 +105,7 @@ def main():
     print("\nMass left in the middle chamber [kg]:\n")
     print(table(grid, values, lambda p: f"{p['middle_mass_kg']:.0f}", "kg"))
 
-    print(f"\nReplicate scatter at the default dt ({nrep} seeds at (0.7, 0.6), "
+    print(f"\nReplicate scatter at the grid's dt, 5e-5 s ({nrep} seeds at (0.7, 0.6), "
           "results/rig/dt_study_rig-default.csv): " +
           ", ".join(f"{k} {sd:.2f}" for k, sd in rep.items()) + ".\n")
 
