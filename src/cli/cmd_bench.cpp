@@ -20,6 +20,8 @@ void print_bench(const cs::experiment::BenchBedResult& r) {
               r.cpu_threads, r.particle_steps_per_cpu_second_per_thread);
   std::printf("memory: %.4g B resident (whole process), %.4g B accounted by the engine (particles + pairs)\n",
               r.resident_bytes, r.accounted_bytes);
+  std::printf("list builds: %.3f s of the timed steps; end state digest %s\n", r.list_build_seconds,
+              r.state_digest.c_str());
   std::printf("particle-steps/s: %.4g\n", r.particle_steps_per_second);
 }
 
@@ -38,6 +40,8 @@ void print_pile(const cs::experiment::BenchPileResult& r) {
               r.pairs, r.contacts);
   std::printf("memory: %.4g B resident (whole process), %.4g B accounted by the engine (particles + pairs)\n",
               r.resident_bytes, r.accounted_bytes);
+  std::printf("list builds: %.3f s of the timed steps; end state digest %s\n", r.list_build_seconds,
+              r.state_digest.c_str());
   std::printf("particle-steps/s: %.4g\n", r.particle_steps_per_second);
 }
 

@@ -21,6 +21,7 @@ class CellGrid {
 
   int cells(int axis) const { return cells_[axis]; }
   double cell_size(int axis) const { return cell_size_[axis]; }
+  double lo(int axis) const { return lo_[axis]; }  // the grid's lower corner
   std::size_t cell_count() const { return static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2]; }
 
   /// The cell coordinates of x (clamped into the grid).

@@ -18,12 +18,11 @@ EngineState Simulation::save_state() const {
   s.wall_time_at_build = wall_time_at_build_;
   for (const auto& g : walls_) s.wall_active.push_back(g.active ? 1 : 0);
   const PairList& pl = list_.pairs;
-  const std::vector<WallSlots>& slots = wall_contacts_.slots;
   if (need_build_) {
     // x_at_build stays empty: the next step builds afresh (particles were added or removed, or
     // walls switched). The contact histories still travel, by particle ids: from the last list,
     // or, if no list was built since a load, those the loaded state brought.
-    if (pl.second.empty() && slots.empty()) {
+    if (pl.second.empty() && wall_contacts_.slot_of.empty()) {
       s.contacts = list_.saved;
       return s;
     }
@@ -37,9 +36,10 @@ EngineState Simulation::save_state() const {
     if (h.is_zero()) continue;
     s.contacts.push_back({ids[pl.first[k]], ids[pl.second[k]], h});
   }
-  for (std::size_t i = 0; i < slots.size(); ++i)
-    for (const auto& c : slots[i])
+  wall_contacts_.for_each_slots([&](std::size_t i, const WallSlots& si) {
+    for (const auto& c : si)
       if (c.key >= 0) s.contacts.push_back({ids[i], -(c.key + 1), c.h});
+  });
   return s;
 }
 
@@ -55,7 +55,7 @@ void Simulation::load_state(const EngineState& s) {
   wall_time_at_build_ = s.wall_time_at_build;
   for (std::size_t g = 0; g < walls_.size(); ++g) walls_[g].active = s.wall_active[g] != 0;
   list_.clear(particles_.size(), s.contacts);
-  wall_contacts_.slots.clear();
+  wall_contacts_.clear_slots();
   need_build_ = true;
   dt_checked_ = false;
   forces_valid_ = s.step > 0;  // the saved forces are those of the saved positions

@@ -30,14 +30,38 @@ struct PairScan {
 
   /// The distinct cells within `reach` cells of cell k, in increasing index (periodic wrap may
   /// alias when there are few cells); returns how many.
-  [[gnu::always_inline]] int cells_around(const int* k, const int* reach, int* cells) const {
+  /// Without periodic axes, a cell is skipped when its box lies at least `cutoff` from xi (no
+  /// particle in it can be listed with i; the scan's result is the same, it only looks at fewer
+  /// cells: a fast particle's 5 x 5 x 5 cells hold its reach's sphere in about half of them).
+  [[gnu::always_inline]] int cells_around(const Vec3& xi, const int* k, const int* reach, double cutoff,
+                                          int* cells) const {
     int ncells = 0;
     if (!any_periodic) {
+      // The gap from xi to the cells dk away along each axis, in cells: u is xi's place in its own
+      // cell (a particle clamped into an edge cell lies beyond that cell's outer face, so a gap
+      // to its near face still bounds the distance). The bound is loosened by 1e-9 of the cutoff
+      // against rounding: a cell kept in doubt is only scanned.
+      double gap2[3][5];
+      for (int a = 0; a < 3; ++a) {
+        const double u = (xi[a] - grid.lo(a)) / grid.cell_size(a) - k[a];
+        for (int dk = -reach[a]; dk <= reach[a]; ++dk) {
+          const double g = dk > 0 ? dk - u : dk < 0 ? u - dk - 1 : 0.0;
+          const double gm = std::max(0.0, g) * grid.cell_size(a);
+          gap2[a][dk + 2] = gm * gm;
+        }
+      }
+      const double cut2 = cutoff * cutoff * (1 + 1e-9);
       // In increasing cell index order already (z, then y, then x), no aliasing.
-      for (int z = std::max(0, k[2] - reach[2]); z <= std::min(grid.cells(2) - 1, k[2] + reach[2]); ++z)
-        for (int y = std::max(0, k[1] - reach[1]); y <= std::min(grid.cells(1) - 1, k[1] + reach[1]); ++y)
+      for (int z = std::max(0, k[2] - reach[2]); z <= std::min(grid.cells(2) - 1, k[2] + reach[2]); ++z) {
+        const double gz = gap2[2][z - k[2] + 2];
+        if (gz >= cut2) continue;
+        for (int y = std::max(0, k[1] - reach[1]); y <= std::min(grid.cells(1) - 1, k[1] + reach[1]); ++y) {
+          const double gyz = gz + gap2[1][y - k[1] + 2];
+          if (gyz >= cut2) continue;
           for (int x = std::max(0, k[0] - reach[0]); x <= std::min(grid.cells(0) - 1, k[0] + reach[0]); ++x)
-            cells[ncells++] = grid.index(x, y, z);
+            if (gyz + gap2[0][x - k[0] + 2] < cut2) cells[ncells++] = grid.index(x, y, z);
+        }
+      }
       return ncells;
     }
     for (int dz = -reach[2]; dz <= reach[2]; ++dz)
@@ -128,7 +152,10 @@ struct PairScan {
         reach[a] = std::min(
             2, static_cast<int>(std::ceil((radius[i] + rmax + skins.share[i] + skins.largest) / grid.cell_size(a))));
     int cells[125];
-    const int ncells = cells_around(k, reach, cells);
+    // The largest gap at which i can be listed with anyone: r_i + r_max + s_i + s_max (a slow
+    // particle lists only slow ones: r_i + r_max + skin).
+    const double cutoff = is_fast ? radius[i] + rmax + skins.share[i] + skins.largest : radius[i] + rmax + skin;
+    const int ncells = cells_around(xs[i], k, reach, cutoff, cells);
     const std::uint32_t cnt = is_fast ? fast(i, cells, ncells, J) : slow(i, cells, ncells, J);
     // Keep each row sorted by j so memory is walked in order.
     std::sort(J.end() - cnt, J.end());
@@ -253,7 +280,7 @@ void NeighbourList::build(const std::vector<Vec3>& xs, const ListInputs& in, Wal
   } else {
     walls.carry_slots(prev_index, kNone);
   }
-  walls.clear_idle_slots();
+
   build_ids = p.id;
   prev_index.resize(n);
   for (std::size_t i = 0; i < n; ++i) prev_index[i] = static_cast<std::uint32_t>(i);
@@ -270,11 +297,29 @@ void NeighbourList::list_pairs_and_walls(const std::vector<Vec3>& xs, const List
   walls.row.assign(n + 1, 0);
   std::vector<std::size_t> chunk_pairs(T + 1, 0), chunk_walls(T + 1, 0);
   const PairScan scan{xs, in.particles.radius, skins, grid, in.box, skin, largest_radius, in.box.any_periodic()};
+  // The particles split between the threads by the scan's cost: a fast particle scans up to
+  // 5 x 5 x 5 cells, one at the base share 3 x 3 x 3 (half of them for its j > i). The rows are
+  // put together in particle order whatever the split, so the list is the same for any split.
+  std::vector<std::size_t>& split = scan_split_;
+  {
+    std::size_t fast = 0;
+    for (std::size_t i = 0; i < n; ++i) fast += skins.fast[i];
+    const double total = static_cast<double>(n) + kFastScanCost * static_cast<double>(fast);
+    split.assign(T + 1, n);
+    split[0] = 0;
+    double acc = 0;
+    int t = 1;
+    for (std::size_t i = 0; i < n && t < T; ++i) {
+      acc += 1.0 + kFastScanCost * skins.fast[i];
+      while (t < T && acc >= total * t / T) split[t++] = i + 1;
+    }
+  }
 #pragma omp parallel num_threads(T)
   {
     const int t = omp_get_thread_num();
     const int nth = omp_get_num_threads();
-    const std::size_t lo = n * t / nth, hi = n * (t + 1) / nth;
+    const bool planned = nth == T;
+    const std::size_t lo = planned ? split[t] : n * t / nth, hi = planned ? split[t + 1] : n * (t + 1) / nth;
     auto& J = thread_pairs_[t];
     auto& Wc = thread_walls_[t];
     J.clear();
@@ -373,24 +418,39 @@ void ThreadShares::balance(int T, const PairList& pairs, const WallContacts& wal
     touched_hi.assign(1, n);
     return;
   }
+  // The weights are whole numbers, so their sums are exact in any order: the chunks' sums are
+  // taken in parallel and the split points found in the one chunk that holds each of them, the
+  // same points as one pass from the front would find.
   auto split = [T](std::vector<std::size_t>& out, std::size_t count, auto weight) {
     out.assign(T + 1, count);
     out[0] = 0;
-    double total = 0;
-    for (std::size_t k = 0; k < count; ++k) total += weight(k);
-    double acc = 0;
+    constexpr std::size_t kChunk = 4096;
+    const std::size_t nchunks = (count + kChunk - 1) / kChunk;
+    std::vector<std::int64_t> chunk_sum(nchunks + 1, 0);
+#pragma omp parallel for schedule(static) num_threads(T)
+    for (std::size_t c = 0; c < nchunks; ++c) {
+      std::int64_t s = 0;
+      for (std::size_t k = c * kChunk, e = std::min(count, (c + 1) * kChunk); k < e; ++k) s += weight(k);
+      chunk_sum[c + 1] = s;
+    }
+    for (std::size_t c = 0; c < nchunks; ++c) chunk_sum[c + 1] += chunk_sum[c];
+    const double total = static_cast<double>(chunk_sum[nchunks]);
     int t = 1;
-    for (std::size_t k = 0; k < count && t < T; ++k) {
-      acc += weight(k);
-      while (t < T && acc >= total * t / T) out[t++] = k + 1;
+    for (std::size_t c = 0; c < nchunks && t < T; ++c) {
+      if (static_cast<double>(chunk_sum[c + 1]) < total * t / T) continue;  // no split point in this chunk
+      double acc = static_cast<double>(chunk_sum[c]);
+      for (std::size_t k = c * kChunk, e = std::min(count, (c + 1) * kChunk); k < e && t < T; ++k) {
+        acc += static_cast<double>(weight(k));
+        while (t < T && acc >= total * t / T) out[t++] = k + 1;
+      }
     }
   };
-  split(pair_split, np, [&](std::size_t k) {
+  split(pair_split, np, [&](std::size_t k) -> std::int64_t {
     const std::uint32_t i = pairs.first[k], j = pairs.second[k];
     const double rs = radius[i] + radius[j];
-    return box.minimum_image(xs[i] - xs[j]).squaredNorm() < rs * rs ? 6.0 : 1.0;
+    return box.minimum_image(xs[i] - xs[j]).squaredNorm() < rs * rs ? 6 : 1;
   });
-  split(particle_split, n, [&](std::size_t i) { return 1.0 + 4.0 * (walls.row[i + 1] - walls.row[i]); });
+  split(particle_split, n, [&](std::size_t i) -> std::int64_t { return 1 + 4 * static_cast<std::int64_t>(walls.row[i + 1] - walls.row[i]); });
   // The particles each thread's pairs touch (rows ascend, so the first is its first row's i; a
   // fast particle's row may reach below its i).
   touched_lo.assign(T, 0);
@@ -399,6 +459,7 @@ void ThreadShares::balance(int T, const PairList& pairs, const WallContacts& wal
     const std::size_t k_lo = pair_split[t], k_hi = pair_split[t + 1];
     if (k_lo >= k_hi) continue;
     std::uint32_t lo = pairs.first[k_lo], hi = pairs.first[k_hi - 1];
+#pragma omp parallel for schedule(static) num_threads(T) reduction(min : lo) reduction(max : hi)
     for (std::size_t k = k_lo; k < k_hi; ++k) {
       lo = std::min(lo, pairs.second[k]);
       hi = std::max(hi, pairs.second[k]);

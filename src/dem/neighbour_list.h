@@ -110,6 +110,10 @@ class NeighbourList {
   // Per-thread scratch for the list build (no allocation in steady state).
   std::vector<std::vector<std::uint32_t>> thread_pairs_;
   std::vector<std::vector<std::int64_t>> thread_walls_;
+  std::vector<std::size_t> scan_split_;  // the threads' particle ranges of the pair scan
+  // A fast particle's scan against one at the base share (measured on the 20,000-sphere pile
+  // under the stream, `cargoslip bench --scenario pile`).
+  static constexpr double kFastScanCost = 2.0;
 };
 
 }  // namespace cs::dem

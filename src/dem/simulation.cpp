@@ -141,12 +141,8 @@ void Simulation::build_lists(const std::vector<Vec3>& xs) {
 void Simulation::ForceAccumulators::prepare(int threads, std::size_t n) {
   max_drift2.assign(threads, 0.0);
   left_domain.assign(threads, 0);
-  force.resize(threads);
-  torque.resize(threads);
-  for (int q = 0; q < threads; ++q) {
-    force[q].resize(n);
-    torque[q].resize(n);
-  }
+  sums.resize(threads);
+  for (int q = 0; q < threads; ++q) sums[q].resize(n);
   used_lo.assign(threads, 0);
   used_hi.assign(threads, 0);
 }
@@ -218,8 +214,8 @@ void Simulation::kick_drift() {
 }
 
 // ---------------------------------------------------------------- forces
-[[gnu::always_inline]] inline void Simulation::flush_pairs(PairBatch& batch, double dt, bool no_attr, Vec3* F,
-                                                           Vec3* M, std::vector<ContactHistory>& history) {
+[[gnu::always_inline]] inline void Simulation::flush_pairs(PairBatch& batch, double dt, bool no_attr, ForceTorque* A,
+                                                           std::vector<ContactHistory>& history) {
   // The batch's forces are added in pair order, as one pair at a time would add them.
   batch.evaluate(dt, no_attr);
   for (int b = 0; b < batch.size; ++b) {
@@ -227,16 +223,16 @@ void Simulation::kick_drift() {
     const Vec3 f(batch.fx[b], batch.fy[b], batch.fz[b]);
     const Vec3 nxF(batch.nfx[b], batch.nfy[b], batch.nfz[b]);
     const Vec3 mr(batch.mx[b], batch.my[b], batch.mz[b]);
-    F[i] += f;
-    F[j] -= f;
-    M[i] += -batch.cri[b] * nxF + mr;
-    M[j] += -batch.crj[b] * nxF - mr;
+    A[i].f += f;
+    A[j].f -= f;
+    A[i].m += -batch.cri[b] * nxF + mr;
+    A[j].m += -batch.crj[b] * nxF - mr;
     batch.get_history(b, history[batch.k[b]]);
   }
   batch.size = 0;
 }
 
-[[gnu::always_inline]] inline void Simulation::pair_forces(std::size_t k_lo, std::size_t k_hi, Vec3* F, Vec3* M) {
+[[gnu::always_inline]] inline void Simulation::pair_forces(std::size_t k_lo, std::size_t k_hi, ForceTorque* A) {
   const double dt = settings_.dt;
   const bool no_attr = settings_.forbid_attraction;
   const int nmat = materials_.size();
@@ -251,6 +247,7 @@ void Simulation::kick_drift() {
   const std::uint32_t* pair_i = list_.pairs.first.data();
   const std::uint32_t* pair_j = list_.pairs.second.data();
   std::vector<ContactHistory>& history = list_.pairs.history;
+  const ContactHistory* hist = history.data();
   std::uint8_t* live = list_.pairs.live.data();
   // Touching pairs go through the contact law a batch at a time (pair_batch.h).
   PairBatch batch;
@@ -273,6 +270,11 @@ void Simulation::kick_drift() {
       const bool touch = d.squaredNorm() < rs * rs;
       touching[nt] = static_cast<std::uint32_t>(k);
       nt += touch;
+      // The next chunk's histories are fetched while this one runs: the touching pairs' are a
+      // sparse stream the hardware's prefetcher misses (their load was 18 % of the force pass on
+      // a 200,000-sphere pile). A prefetch changes no arithmetic.
+      __builtin_prefetch(hist + std::min(k + kChunk, k_hi - 1), 1, 3);
+
       // Separated: the history is dropped (written only if there is one to drop).
       const unsigned drop = static_cast<unsigned>(!touch) & static_cast<unsigned>(live[k]);
       if (drop) {
@@ -289,10 +291,10 @@ void Simulation::kick_drift() {
       live[k] = 1;
       batch.add(k, i, j, d, r2, rad[i], rad[j], mass[i], mass[j], v[i] - v[j], w[i], w[j], history[k],
                 *coef[mat[i] * nmat + mat[j]]);
-      if (batch.full()) flush_pairs(batch, dt, no_attr, F, M, history);
+      if (batch.full()) flush_pairs(batch, dt, no_attr, A, history);
     }
   }
-  flush_pairs(batch, dt, no_attr, F, M, history);
+  flush_pairs(batch, dt, no_attr, A, history);
 }
 
 [[gnu::always_inline]] inline void Simulation::flush_walls(WallBatch& walls) {
@@ -307,7 +309,7 @@ void Simulation::kick_drift() {
       tw += -walls.cr[b] * Vec3(walls.nfx[b], walls.nfy[b], walls.nfz[b]) +
             Vec3(walls.mx[b], walls.my[b], walls.mz[b]);
       if (walls.slot[b] >= 0) {
-        walls.get_history(b, wall_contacts_.slots[i][walls.slot[b]].h);
+        walls.get_history(b, wall_contacts_.slots_of(i)[walls.slot[b]].h);
       }
     }
     particles_.f[i] += fw;
@@ -327,8 +329,8 @@ void Simulation::kick_drift() {
     Vec3 tq = Vec3::Zero();
     for (int q = 0; q < nth; ++q) {
       if (i < accumulators_.used_lo[q] || i >= accumulators_.used_hi[q]) continue;
-      f += accumulators_.force[q][i];
-      tq += accumulators_.torque[q][i];
+      f += accumulators_.sums[q][i].f;
+      tq += accumulators_.sums[q][i].m;
     }
     particles_.f[i] = f;
     particles_.torque[i] = tq;
@@ -356,18 +358,16 @@ void Simulation::compute_forces(AfterForces after) {
     const int nth = omp_get_num_threads();
     const bool balanced = nth == threads_ && shares.pair_split.size() == static_cast<std::size_t>(threads_) + 1 &&
                           shares.pair_split.back() == np && shares.particle_split.back() == n;
-    Vec3* F = acc.force[t].data();
-    Vec3* M = acc.torque[t].data();
+    ForceTorque* A = acc.sums[t].data();
     // Only the particles this thread's pairs touch are zeroed and summed: with particles sorted
     // by cell a thread's pairs reach little beyond its own rows.
     const std::size_t a_lo = balanced ? shares.touched_lo[t] : 0, a_hi = balanced ? shares.touched_hi[t] : n;
     acc.used_lo[t] = a_lo;
     acc.used_hi[t] = a_hi;
-    std::fill(F + a_lo, F + a_hi, Vec3::Zero());
-    std::fill(M + a_lo, M + a_hi, Vec3::Zero());
+    std::fill(A + a_lo, A + a_hi, ForceTorque{Vec3::Zero(), Vec3::Zero()});
     const std::size_t k_lo = balanced ? shares.pair_split[t] : np * t / nth;
     const std::size_t k_hi = balanced ? shares.pair_split[t + 1] : np * (t + 1) / nth;
-    pair_forces(k_lo, k_hi, F, M);
+    pair_forces(k_lo, k_hi, A);
 #pragma omp barrier
     const std::size_t i_lo = balanced ? shares.particle_split[t] : n * t / nth;
     const std::size_t i_hi = balanced ? shares.particle_split[t + 1] : n * (t + 1) / nth;
@@ -498,13 +498,14 @@ Stats Simulation::stats() const {
 std::size_t Simulation::bytes_per_particle(int threads) {
   // Particle arrays (x, v, omega, f, torque, radius, mass, 1/m, 1/I, id, material), build
   // positions, the skin share (s_i, 1/s_i^2, fast flag), CSR rows (and the previous build's), cell
-  // index and order, previous index, build ids, wall rows, wall slots, one wall candidate (list
-  // and build scratch: 2 x 8 B; most particles have none, those at a wall one to three), and the
-  // per-thread force/torque accumulators.
+  // index and order, previous index, build ids, wall rows, the index of its wall slots (the slots
+  // themselves, 336 B, only for the particles with wall candidates: not counted), one wall
+  // candidate (list and build scratch: 2 x 8 B; most particles have none, those at a wall one to
+  // three), and the per-thread force/torque accumulators.
   return 5 * sizeof(Vec3) + 4 * sizeof(double) + sizeof(std::int64_t) + sizeof(std::int32_t) + sizeof(Vec3) +
          2 * sizeof(double) + sizeof(std::uint8_t) +
          6 * sizeof(std::uint32_t) + sizeof(std::int64_t) + sizeof(std::uint32_t) +
-         kWallSlots * sizeof(WallContact) + 2 * sizeof(std::int64_t) +
+         sizeof(std::int32_t) + 2 * sizeof(std::int64_t) +
          static_cast<std::size_t>(std::max(threads, 1)) * 2 * sizeof(Vec3);
 }
 std::size_t Simulation::bytes_per_pair() {

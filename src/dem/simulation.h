@@ -107,8 +107,13 @@ class Simulation {
     kKickDrift,  // closing half kick, next step's opening half kick, drift
   };
   /// The force pass's per-thread arrays (sized at every list build, never in the hot loop).
+  struct ForceTorque {
+    Vec3 f, m;
+  };
   struct ForceAccumulators {
-    std::vector<std::vector<Vec3>> force, torque;  // per thread, per particle
+    // Per thread, per particle: the force and the torque side by side, so that a pair's scatter
+    // to its second particle touches one cache line, not two.
+    std::vector<std::vector<ForceTorque>> sums;
     // The particle range the current force pass zeroed in each thread's arrays.
     std::vector<std::size_t> used_lo, used_hi;
     // From the fused drift: each thread's largest (|x_i - x_i at build| / s_i)^2, and whether one
@@ -133,13 +138,13 @@ class Simulation {
 
   void compute_forces(AfterForces after = AfterForces::kNothing);
   /// One thread's share of the pairs: their forces and torques into its accumulators.
-  void pair_forces(std::size_t k_lo, std::size_t k_hi, Vec3* F, Vec3* M);
+  void pair_forces(std::size_t k_lo, std::size_t k_hi, ForceTorque* A);
   /// The total force and torque of particles [i_lo, i_hi): gravity, the threads' accumulators
   /// in thread order, the wall contacts.
   void particle_forces(std::size_t i_lo, std::size_t i_hi, int nth);
   /// The integration fused into the force pass, for particles [i_lo, i_hi).
   void integrate_share(AfterForces after, std::size_t i_lo, std::size_t i_hi, double& maxq, bool& out);
-  static void flush_pairs(PairBatch& batch, double dt, bool forbid_attraction, Vec3* F, Vec3* M,
+  static void flush_pairs(PairBatch& batch, double dt, bool forbid_attraction, ForceTorque* A,
                           std::vector<ContactHistory>& history);
   void flush_walls(WallBatch& batch);
   /// Opening half kick and drift of every particle (the first step of a step() call).

@@ -173,52 +173,40 @@ std::uint32_t WallContacts::find_candidates(const Vec3& x, double reach, const s
 }
 
 // ---------------------------------------------------------------- slots (list build)
+std::size_t WallContacts::assign_slot_indices() {
+  const std::size_t n = row.empty() ? 0 : row.size() - 1;
+  slot_of.resize(n);
+  std::int32_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) slot_of[i] = has_candidates(i) ? m++ : kNoSlots;
+  return static_cast<std::size_t>(m);
+}
+
 void WallContacts::carry_slots(const std::vector<std::uint32_t>& prev_index, std::uint32_t none) {
-  const std::size_t n = prev_index.size();
-  // Without a sort the particles only moved down (removals) or were appended: move the slots
-  // forward in place (slot o >= i is read before it is overwritten). A sort permutes: copy.
-  const std::size_t old_size = slots.size();
-  bool forward = true;
-  for (std::size_t i = 0; i < n && forward; ++i) forward = prev_index[i] == none || prev_index[i] >= i;
-  if (forward) {
-    if (slots.size() < n) slots.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t o = prev_index[i];
-      if (o == none || o >= old_size) slots[i] = {};
-      else if (o != i) slots[i] = slots[o];
-    }
-    slots.resize(n);
-  } else {
-    std::vector<WallSlots> old_slots;
-    old_slots.swap(slots);
-    slots.assign(n, {});
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::uint32_t o = prev_index[i];
-      if (o != none && o < old_slots.size()) slots[i] = old_slots[o];
-    }
+  old_slot_of_.swap(slot_of);
+  old_slots_.swap(slots);
+  slots.assign(assign_slot_indices(), {});
+  const std::size_t n = slot_of.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (slot_of[i] == kNoSlots) continue;
+    const std::uint32_t o = prev_index[i];
+    if (o != none && o < old_slot_of_.size() && old_slot_of_[o] != kNoSlots) slots[slot_of[i]] = old_slots_[old_slot_of_[o]];
   }
 }
 
 void WallContacts::restore_slots(const std::vector<SavedContact>& saved, const std::vector<std::int64_t>& ids) {
+  slots.assign(assign_slot_indices(), {});
   const std::size_t n = ids.size();
-  slots.assign(n, {});
   std::unordered_map<std::int64_t, std::uint32_t> index_of_id;
-  for (std::size_t i = 0; i < n; ++i) index_of_id[ids[i]] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < n; ++i)
+    if (slot_of[i] != kNoSlots) index_of_id[ids[i]] = static_cast<std::uint32_t>(i);
   std::vector<int> used(n, 0);
   for (const auto& c : saved) {
     if (c.b >= 0) continue;
     auto it = index_of_id.find(c.a);
     if (it == index_of_id.end()) continue;
     int& u = used[it->second];
-    if (u < kWallSlots) slots[it->second][u++] = {-(c.b + 1), c.h};
+    if (u < kWallSlots) slots_of(it->second)[u++] = {-(c.b + 1), c.h};
   }
-}
-
-void WallContacts::clear_idle_slots() {
-  // (A strided read of every particle's slots, each step, was 7 % of a step on a 20,000-sphere bed.)
-  const std::size_t n = slots.size();
-  for (std::size_t i = 0; i < n; ++i)
-    if (row[i + 1] == row[i] && slots[i][0].key >= 0) slots[i] = {};
 }
 
 // ---------------------------------------------------------------- contacts (force pass)
@@ -227,7 +215,7 @@ void WallContacts::clear_idle_slots() {
   const Vec3 xi = in.particles.x[i];
   const double ri = in.particles.radius[i];
   const int nmat = in.materials.size();
-  WallSlots& s_i = slots[i];
+  WallSlots& s_i = slots_of(i);
   std::int64_t next_key[kWallSlots];
   int ns = 0, nh = 0;
   for (std::uint32_t q = row[i]; q < row[i + 1]; ++q) {
@@ -264,7 +252,7 @@ void WallContacts::gather(std::size_t i, const WallContactInputs& in, WallBatch&
   // 1. Geometric contacts. 2. Histories.
   Hit hits[kMaxWallHits];
   const int nh = find_hits(i, keys.data() + row[i], keys.data() + row[i + 1], in, hits);
-  WallSlots& s_i = slots[i];
+  WallSlots& s_i = slots_of(i);
   const WallSlots& old = s_i;  // read before set_slot_keys below
   int slot_of_hit[kMaxWallHits];
   match_slots(old, hits, nh, in.moved, slot_of_hit);

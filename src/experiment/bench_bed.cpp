@@ -94,6 +94,7 @@ BenchBedResult run_bench_bed(const BenchBedOptions& o) {
     write_liggghts_data(o.write_data, sim, Vec3(-0.05, -0.05, -0.05), Vec3(b.width + 0.05, b.depth + 0.05, s.domain_hi.z()),
                         "cargoslip bench bed");
   sim.step(1);
+  const double build_s0 = sim.neighbour_build_seconds();
   const double c1 = cpu_seconds_now();
   const auto t1 = std::chrono::steady_clock::now();
   sim.step(o.steps);
@@ -111,6 +112,8 @@ BenchBedResult run_bench_bed(const BenchBedOptions& o) {
   out.contacts = sim.contact_count();
   out.neighbour_builds = sim.neighbour_builds();
   out.kinetic_energy = sim.stats().kinetic_energy;
+  out.list_build_seconds = sim.neighbour_build_seconds() - build_s0;
+  out.state_digest = state_digest(sim);
   // Resident memory now (one engine, after the timed steps) against the engine's own accounting
   // (what `cargoslip hold --dry-run` multiplies out for the full hold).
   out.resident_bytes = resident_bytes_now();
@@ -134,7 +137,9 @@ nlohmann::json BenchBedResult::to_json() const {
           {"particle_steps_per_cpu_second_per_thread", particle_steps_per_cpu_second_per_thread},
           {"particle_steps_per_second", particle_steps_per_second},
           {"resident_bytes", resident_bytes},
-          {"accounted_bytes", accounted_bytes}};
+          {"accounted_bytes", accounted_bytes},
+          {"list_build_seconds", list_build_seconds},
+          {"state_digest", state_digest}};
 }
 
 }  // namespace cs::experiment

@@ -34,10 +34,13 @@ struct BenchBedResult {
   double particle_steps_per_cpu_second_per_thread = 0;
   double resident_bytes = 0;    // resident memory of the whole process after the timed steps
   double accounted_bytes = 0;   // the engine's accounting of particles and pairs (hold --dry-run's)
+  double list_build_seconds = 0;  // wall seconds of the timed steps' list builds
+  std::string state_digest;     // of the end state (bench_common.h): same bits, same digest
   static constexpr double kTimedDt = 1e-5;  // [s]
   /// The `cargoslip bench --json` object: particles, threads, steps, dt, wall_seconds, settle_seconds,
   /// pairs, contacts, neighbour_builds, kinetic_energy, cpu_seconds,
-  /// particle_steps_per_cpu_second_per_thread, particle_steps_per_second, resident_bytes, accounted_bytes.
+  /// particle_steps_per_cpu_second_per_thread, particle_steps_per_second, resident_bytes, accounted_bytes,
+  /// list_build_seconds, state_digest.
   nlohmann::json to_json() const;
 };
 

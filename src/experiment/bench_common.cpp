@@ -1,8 +1,11 @@
 // cargoslip experiment: what the benchmarks share (see bench_common.h).
 #include "experiment/bench_common.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <ctime>
+#include <vector>
 #include <unistd.h>
 
 #include "common/files.h"
@@ -60,6 +63,27 @@ void write_liggghts_data(const std::string& path, const dem::Simulation& sim, co
     out += buf;
   }
   write_file_atomic(path, out);
+}
+
+std::string state_digest(const dem::Simulation& sim) {
+  const dem::Particles& p = sim.particles();
+  std::vector<std::size_t> by_id(p.size());
+  for (std::size_t i = 0; i < by_id.size(); ++i) by_id[i] = i;
+  std::sort(by_id.begin(), by_id.end(), [&](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; });
+  std::uint64_t h = 1469598103934665603ULL;
+  auto add = [&h](const void* data, std::size_t bytes) {
+    const auto* c = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < bytes; ++k) h = (h ^ c[k]) * 1099511628211ULL;
+  };
+  for (std::size_t i : by_id) {
+    add(&p.id[i], sizeof(p.id[i]));
+    add(p.x[i].data(), 3 * sizeof(double));
+    add(p.v[i].data(), 3 * sizeof(double));
+    add(p.omega[i].data(), 3 * sizeof(double));
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 }  // namespace cs::experiment

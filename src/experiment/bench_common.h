@@ -15,6 +15,9 @@ dem::MaterialTable ore_and_walls();
 double cpu_seconds_now();
 /// Resident memory of the whole process now (/proc/self/statm; 0 where it cannot be read).
 double resident_bytes_now();
+/// A digest of the state's bits (FNV-1a over every particle's id, x, v and omega, in id order):
+/// two engines that end a benchmark with the same digest ended it with the same bits.
+std::string state_digest(const dem::Simulation& sim);
 /// The simulation's particles as a LIGGGHTS read_data file (atom_style granular: id type diameter
 /// density x y z; then the velocities), in the box [lo, hi], with `title` as its first line.
 void write_liggghts_data(const std::string& path, const dem::Simulation& sim, const dem::Vec3& lo,

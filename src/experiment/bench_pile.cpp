@@ -216,6 +216,7 @@ BenchPileResult run_bench_pile(const BenchPileOptions& o) {
   out.particles_start = sim.particles().size();
   const std::size_t inserted0 = stream.feed.inserted();
   const std::int64_t builds0 = sim.neighbour_builds();
+  const double build_s0 = sim.neighbour_build_seconds();
   const double c1 = cpu_seconds_now();
   const auto t1 = std::chrono::steady_clock::now();
   out.particle_steps = stream.run(sim, o.steps);
@@ -224,6 +225,8 @@ BenchPileResult run_bench_pile(const BenchPileOptions& o) {
   out.particles_end = sim.particles().size();
   out.inserted = stream.feed.inserted() - inserted0;
   out.neighbour_builds = sim.neighbour_builds() - builds0;
+  out.list_build_seconds = sim.neighbour_build_seconds() - build_s0;
+  out.state_digest = state_digest(sim);
   out.pairs = sim.pair_count();
   out.contacts = sim.contact_count();
   out.particle_steps_per_second = out.particle_steps / out.wall_seconds;
@@ -258,6 +261,8 @@ nlohmann::json BenchPileResult::to_json() const {
           {"cpu_seconds", cpu_seconds},
           {"particle_steps", particle_steps},
           {"neighbour_builds", neighbour_builds},
+          {"list_build_seconds", list_build_seconds},
+          {"state_digest", state_digest},
           {"pairs", pairs},
           {"contacts", contacts},
           {"particle_steps_per_second", particle_steps_per_second},

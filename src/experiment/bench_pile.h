@@ -42,6 +42,8 @@ struct BenchPileResult {
   double wall_seconds = 0, cpu_seconds = 0;
   double particle_steps_per_second = 0;
   double resident_bytes = 0, accounted_bytes = 0;
+  double list_build_seconds = 0;        // wall seconds of the timed steps' list builds
+  std::string state_digest;             // of the end state (bench_common.h): same bits, same digest
   nlohmann::json to_json() const;
 };
 

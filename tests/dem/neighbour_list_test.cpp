@@ -4,6 +4,7 @@
 // its list are counted and compared with a brute-force count over all pairs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -102,4 +103,53 @@ TEST(NeighbourList, MissesNoContactWhereAFastStreamHitsAPileAtRest) { check_list
 
 TEST(NeighbourList, MissesNoContactWhereAFastStreamHitsAPileAcrossAPeriodicSide) {
   check_list_complete(true, 2, true);
+}
+
+// The list holds exactly the pairs whose gap is below s_i + s_j, each particle's share of the skin
+// from its speed at the build (Settings::skin_steps): the cells the scan skips as too far (a cell
+// box at least r_i + r_max + s_i + s_max from x_i) hide no listed pair. Radii 20-26 mm on a
+// jittered 57 mm lattice, so that many gaps sit close to the cutoffs; half the particles fast.
+TEST(NeighbourList, ListsExactlyThePairsWithinTheirSkinShares) {
+  Settings s = test::box_settings(1e-4);
+  s.gravity = Vec3::Zero();
+  s.domain_lo = Vec3(-0.3, -0.3, -0.3);
+  s.domain_hi = Vec3(0.3, 0.3, 0.3);
+  s.skin = 0.01;         // s0 = 5 mm
+  s.skin_steps = 200;    // s_i = |v_i| x 0.02 s, clamped to [s0, 3 s0] (the cell is 62 mm: no tighter cap)
+  s.skin_cap = 3;
+  Simulation sim(s, test::table(0.3, 0.5, 0.1));
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1), u01(0, 1);
+  for (int ix = 0; ix < 9; ++ix)
+    for (int iy = 0; iy < 9; ++iy)
+      for (int iz = 0; iz < 9; ++iz) {
+        const Vec3 x(-0.23 + 0.057 * ix + 0.004 * u(rng), -0.23 + 0.057 * iy + 0.004 * u(rng),
+                     -0.23 + 0.057 * iz + 0.004 * u(rng));
+        const double r = 0.023 + 0.003 * u(rng);
+        const Vec3 v = (u01(rng) < 0.5 ? 0.1 : 0.8) * Vec3(u(rng), u(rng), u(rng));
+        sim.add_particle(x, v, Vec3::Zero(), r, 0);
+      }
+  const Particles p0 = sim.particles();  // the state the first build lists
+  sim.step(1);
+  ASSERT_EQ(sim.neighbour_builds(), 1);
+  const double s0 = 0.5 * s.skin;
+  auto share = [&](std::size_t i) { return std::clamp(p0.v[i].norm() * s.dt * s.skin_steps, s0, 3 * s0); };
+  std::size_t expected = 0, near_cutoff = 0, fast = 0;
+  for (std::size_t i = 0; i < p0.size(); ++i) {
+    fast += share(i) > s0;
+    for (std::size_t j = i + 1; j < p0.size(); ++j) {
+      const double gap = (p0.x[i] - p0.x[j]).norm() - p0.radius[i] - p0.radius[j];
+      const double reach = share(i) + share(j);
+      expected += gap < reach;
+      near_cutoff += std::fabs(gap - reach) < 2e-3;
+    }
+  }
+  EXPECT_EQ(sim.pair_count(), expected);
+  EXPECT_EQ(sim.fast_particles(), fast);
+  // The test means something only if many gaps lie within 2 mm of their cutoff and both kinds
+  // of particle are there.
+  EXPECT_GT(near_cutoff, 200u);
+  EXPECT_GT(expected, 1000u);
+  EXPECT_GT(fast, 100u);
+  EXPECT_LT(fast, p0.size() - 100);
 }
