@@ -88,7 +88,7 @@ struct PairScan {
   /// A particle at the base share: its partners j > i at the base share (a fast j is found by
   /// j's own scan). Returns how many were appended to J.
   [[gnu::always_inline]] std::uint32_t slow(std::size_t i, const int* cells, int ncells,
-                                            std::vector<std::uint32_t>& J) const {
+                                            BigVector<std::uint32_t>& J) const {
     const std::vector<std::uint32_t>& order = grid.order();
     const double ri = radius[i];
     std::uint32_t cnt = 0;
@@ -118,7 +118,7 @@ struct PairScan {
   /// A fast particle lists its pairs with every particle at the base share and with the fast
   /// ones after it (so each pair once); its row may hold j < i.
   [[gnu::always_inline]] std::uint32_t fast(std::size_t i, const int* cells, int ncells,
-                                            std::vector<std::uint32_t>& J) const {
+                                            BigVector<std::uint32_t>& J) const {
     const std::vector<std::uint32_t>& order = grid.order();
     const double ri = radius[i];
     const double si = skins.share[i];
@@ -140,7 +140,7 @@ struct PairScan {
   }
 
   /// Particle i's pairs appended to J, sorted by j; returns how many.
-  [[gnu::always_inline]] std::uint32_t pairs_of(std::size_t i, std::vector<std::uint32_t>& J) const {
+  [[gnu::always_inline]] std::uint32_t pairs_of(std::size_t i, BigVector<std::uint32_t>& J) const {
     int k[3];
     grid.coords(xs[i], k);
     const bool is_fast = skins.fast[i];
@@ -223,6 +223,7 @@ void NeighbourList::configure(const Particles& p, const Settings& settings, cons
   for (double r : p.radius) largest_radius = std::max(largest_radius, r);
   const double rmax = largest_radius;
   if (reset_skin || skin <= 0) skin = settings.skin > 0 ? settings.skin : (rmax > 0 ? 0.5 * rmax : 1e-3);
+  keep_old_list_bytes = settings.keep_old_list_bytes;
   grid.configure(box, 2 * rmax + skin);
 }
 
@@ -265,14 +266,21 @@ void NeighbourList::build(const std::vector<Vec3>& xs, const ListInputs& in, Wal
   const Particles& p = in.particles;
   const std::size_t n = p.size();
   grid.bin(xs);
-  // The old lists (for history transfer), indexed by the previous build's indices. (Kept as
-  // members and swapped, so their memory is reused build after build: fresh allocations of this
-  // size cost a page fault per 4 KiB.)
+  // The old lists (for history transfer), indexed by the previous build's indices; freed after
+  // the transfer (neighbour_list.h).
   old_row_.swap(pairs.row);
   old_second_.swap(pairs.second);
   old_history_.swap(pairs.history);
   list_pairs_and_walls(xs, in, walls, threads);
   transfer_histories(p, threads);
+  // The previous build's lists are kept for the next build's reuse unless they are large
+  // (Settings::keep_old_list_bytes).
+  const double old_bytes = static_cast<double>(old_second_.capacity()) * sizeof(std::uint32_t) +
+                           static_cast<double>(old_history_.capacity()) * sizeof(ContactHistory);
+  if (old_bytes > keep_old_list_bytes) {
+    BigVector<std::uint32_t>().swap(old_second_);
+    BigVector<ContactHistory>().swap(old_history_);
+  }
   // Wall contact slots follow their particle.
   if (!saved.empty()) {
     walls.restore_slots(saved, p.id);
@@ -359,8 +367,8 @@ void NeighbourList::transfer_histories(const Particles& p, int threads) {
   const std::size_t n = p.size();
   const std::size_t old_n = old_row_.empty() ? 0 : old_row_.size() - 1;
   const std::vector<std::uint32_t>& old_row = old_row_;
-  const std::vector<std::uint32_t>& old_j = old_second_;
-  const std::vector<ContactHistory>& old_h = old_history_;
+  const BigVector<std::uint32_t>& old_j = old_second_;
+  const BigVector<ContactHistory>& old_h = old_history_;
   // Saved contacts (restart): by particle ids.
   std::unordered_map<std::uint64_t, const SavedContact*> by_ids;
   const bool from_saved = !saved.empty();

@@ -14,6 +14,7 @@
 #include "dem/contact_model.h"
 #include "dem/domain_box.h"
 #include "dem/engine_state.h"
+#include "dem/huge_pages.h"
 #include "dem/particles.h"
 #include "dem/wall_contacts.h"
 #include "dem/wall_motion.h"
@@ -43,9 +44,9 @@ struct SkinShares {
 /// [row[i], row[i + 1]).
 struct PairList {
   std::vector<std::uint32_t> row;
-  std::vector<std::uint32_t> first, second;
-  std::vector<ContactHistory> history;
-  std::vector<std::uint8_t> live;  // 1 where history may be non-zero
+  BigVector<std::uint32_t> first, second;
+  BigVector<ContactHistory> history;
+  BigVector<std::uint8_t> live;  // 1 where history may be non-zero
   std::size_t size() const { return second.size(); }
 };
 
@@ -104,11 +105,14 @@ class NeighbourList {
   void list_pairs_and_walls(const std::vector<Vec3>& xs, const ListInputs& in, WallContacts& walls, int threads);
   void transfer_histories(const Particles& p, int threads);
 
-  // The previous build's lists (history transfer), kept so their memory is reused.
-  std::vector<std::uint32_t> old_row_, old_second_;
-  std::vector<ContactHistory> old_history_;
+  double keep_old_list_bytes = 0;  // Settings::keep_old_list_bytes (set by configure)
+  // The previous build's lists, for the history transfer: kept for reuse by the next build, or
+  // freed once the transfer is done where they hold more than keep_old_list_bytes.
+  std::vector<std::uint32_t> old_row_;
+  BigVector<std::uint32_t> old_second_;
+  BigVector<ContactHistory> old_history_;
   // Per-thread scratch for the list build (no allocation in steady state).
-  std::vector<std::vector<std::uint32_t>> thread_pairs_;
+  std::vector<BigVector<std::uint32_t>> thread_pairs_;
   std::vector<std::vector<std::int64_t>> thread_walls_;
   std::vector<std::size_t> scan_split_;  // the threads' particle ranges of the pair scan
   // A fast particle's scan against one at the base share (measured on the 20,000-sphere pile

@@ -26,6 +26,12 @@ struct Settings {
   bool forbid_attraction = false;        // clamp Fn >= 0
   int threads = 0;                       // 0: OpenMP default
   int sort_every = 20;                   // sort particles by cell every N neighbour rebuilds
+  // The previous list build's pair arrays (52 B a listed pair) are kept between builds, so the
+  // next build reuses their memory, unless they hold more than this; then they are freed after
+  // each build and a pair holds 61 B between builds rather than 113 B. Kept, a 200,000-sphere
+  // pile ran 5 % faster than freed (2026-12-22, results/benchmarks.md); at 3.2 million spheres
+  // freeing saves some 0.8 GB.
+  double keep_old_list_bytes = 512.0 * (1 << 20);
   double max_dt_fraction = 0.25;         // refuse dt above this fraction of the Rayleigh time
   bool allow_unsafe_dt = false;          // explicit override of that check
 };

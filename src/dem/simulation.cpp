@@ -215,7 +215,7 @@ void Simulation::kick_drift() {
 
 // ---------------------------------------------------------------- forces
 [[gnu::always_inline]] inline void Simulation::flush_pairs(PairBatch& batch, double dt, bool no_attr, ForceTorque* A,
-                                                           std::vector<ContactHistory>& history) {
+                                                           BigVector<ContactHistory>& history) {
   // The batch's forces are added in pair order, as one pair at a time would add them.
   batch.evaluate(dt, no_attr);
   for (int b = 0; b < batch.size; ++b) {
@@ -246,7 +246,7 @@ void Simulation::kick_drift() {
   const std::int32_t* mat = particles_.material.data();
   const std::uint32_t* pair_i = list_.pairs.first.data();
   const std::uint32_t* pair_j = list_.pairs.second.data();
-  std::vector<ContactHistory>& history = list_.pairs.history;
+  BigVector<ContactHistory>& history = list_.pairs.history;
   const ContactHistory* hist = history.data();
   std::uint8_t* live = list_.pairs.live.data();
   // Touching pairs go through the contact law a batch at a time (pair_batch.h).
@@ -509,8 +509,9 @@ std::size_t Simulation::bytes_per_particle(int threads) {
          static_cast<std::size_t>(std::max(threads, 1)) * 2 * sizeof(Vec3);
 }
 std::size_t Simulation::bytes_per_pair() {
-  // pair_i, pair_j, history, the previous build's j and history (kept for the transfer), and the
-  // build's per-thread scratch j.
+  // pair_i, pair_j, history, live, the build's per-thread scratch j, and the previous build's j
+  // and history (held between builds unless larger than Settings::keep_old_list_bytes; during a
+  // build always).
   return 4 * sizeof(std::uint32_t) + 2 * sizeof(ContactHistory) + sizeof(std::uint8_t);
 }
 

@@ -145,7 +145,7 @@ class Simulation {
   /// The integration fused into the force pass, for particles [i_lo, i_hi).
   void integrate_share(AfterForces after, std::size_t i_lo, std::size_t i_hi, double& maxq, bool& out);
   static void flush_pairs(PairBatch& batch, double dt, bool forbid_attraction, ForceTorque* A,
-                          std::vector<ContactHistory>& history);
+                          BigVector<ContactHistory>& history);
   void flush_walls(WallBatch& batch);
   /// Opening half kick and drift of every particle (the first step of a step() call).
   void kick_drift();
