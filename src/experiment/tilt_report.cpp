@@ -126,6 +126,28 @@ nlohmann::json rule_free_json(const TiltOutcome& out) {
                      "the free surface along the box (box frame) every slide.profile_every_deg of tilt"}};
 }
 
+// Spin beside motion: up to the slide (or the tilt's end), the fastest grain's spin and the kinetic
+// energy against its translational part relative to the box. EPSD2 as LIGGGHTS codes it keeps the
+// stored rolling torque in the plane it was formed in; as the box turns every contact's normal turns
+// with it, and the part of the stored torque along the new normal twists a grain with one bearing
+// contact about that normal, which nothing resists: such grains spin up while the bed stands still.
+nlohmann::json spin_json(const TiltOutcome& out) {
+  double spin = 0, ke = 0, ke_box = 0;
+  const double t_end = out.slide.found ? out.slide.time : std::numeric_limits<double>::infinity();
+  for (const auto& r : out.series)
+    if (r.time >= out.tilt_start && r.time <= t_end) {
+      spin = std::max(spin, r.max_spin);
+      ke = std::max(ke, r.kinetic_energy);
+      ke_box = std::max(ke_box, r.kinetic_energy_box);
+    }
+  return {{"until", out.slide.found ? "the slide" : "the tilt's end"},
+          {"max_spin_rad_s", spin},
+          {"max_kinetic_energy_J", ke},
+          {"max_translational_kinetic_energy_relative_to_box_J", ke_box},
+          {"columns", "timeseries.csv: kinetic_energy_J (all), kinetic_energy_relative_to_box_J (translational), "
+                      "max_spin_rad_s"}};
+}
+
 nlohmann::json charge_json(const TiltOutcome& out, const TiltRunRecord& rec) {
   const TiltExperiment& x = out.experiment;
   const Experiment& e = x.base;
@@ -175,18 +197,20 @@ void write_tilt_summary(TiltOutcome& out, const TiltRunRecord& rec, const analys
   j["phases"] = nlohmann::json::array();
   for (const auto& r : out.phases) j["phases"].push_back(r.to_json());
   j["rule_free"] = rule_free_json(out);
+  j["spin_before_slide"] = spin_json(out);
   j["checkpoints"] = rec.checkpoints;
 }
 
 std::string timeseries_csv(const std::vector<TiltSample>& series) {
   std::ostringstream os;
   os << "time_s,phase,tilt_deg,tilt_rate_deg_s,particles,in_box,kinetic_energy_J,moving_mass_speed_x0.5_kg,"
-        "moving_mass_kg,moving_mass_speed_x2_kg,displaced_mass_kg\n";
+        "moving_mass_kg,moving_mass_speed_x2_kg,displaced_mass_kg,kinetic_energy_relative_to_box_J,max_spin_rad_s\n";
   for (const auto& r : series)
     os << csv_number(r.time) << "," << r.phase << "," << csv_number(rad2deg(r.angle)) << ","
        << csv_number(rad2deg(r.rate)) << "," << r.particles << "," << r.in_box << "," << csv_number(r.kinetic_energy)
        << "," << csv_number(r.moving_mass_half) << "," << csv_number(r.moving_mass) << ","
-       << csv_number(r.moving_mass_double) << "," << csv_number(r.displaced_mass) << "\n";
+       << csv_number(r.moving_mass_double) << "," << csv_number(r.displaced_mass) << ","
+       << csv_number(r.kinetic_energy_box) << "," << csv_number(r.max_spin) << "\n";
   return os.str();
 }
 

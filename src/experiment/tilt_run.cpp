@@ -127,6 +127,10 @@ TiltSample take_sample(const dem::Simulation& s, const TiltExperiment& x, const 
   r.moving_mass_half = sampler.mass(0).back();
   r.moving_mass_double = sampler.mass(2).back();
   if (displaced.active()) r.displaced_mass = displaced.displaced_mass(p.id, p.x, p.mass, pose);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    r.kinetic_energy_box += 0.5 * p.mass[i] * analysis::velocity_relative_to_hold(pose, p.x[i], p.v[i]).squaredNorm();
+    r.max_spin = std::max(r.max_spin, p.omega[i].norm());
+  }
   return r;
 }
 
@@ -147,7 +151,8 @@ namespace {
 
 nlohmann::json sample_json(const TiltSample& r) {
   return {r.time,       r.angle,           r.rate,        r.phase,          r.particles,         r.in_box,
-          r.kinetic_energy, r.moving_mass_half, r.moving_mass, r.moving_mass_double, r.displaced_mass};
+          r.kinetic_energy, r.moving_mass_half, r.moving_mass, r.moving_mass_double, r.displaced_mass,
+          r.kinetic_energy_box, r.max_spin};
 }
 
 TiltSample sample_from_json(const nlohmann::json& a) {
@@ -163,6 +168,8 @@ TiltSample sample_from_json(const nlohmann::json& a) {
   r.moving_mass = a.at(8).get<double>();
   r.moving_mass_double = a.at(9).get<double>();
   r.displaced_mass = a.at(10).get<double>();
+  r.kinetic_energy_box = a.at(11).get<double>();
+  r.max_spin = a.at(12).get<double>();
   return r;
 }
 

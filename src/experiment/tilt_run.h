@@ -48,6 +48,9 @@ struct TiltSample {
   double kinetic_energy = 0;
   double moving_mass_half = 0, moving_mass = 0, moving_mass_double = 0;  // at the rule's speed x0.5, x1, x2 [kg]
   double displaced_mass = 0;  // moved more than slide.moved_distance relative to the box since the tilt's start [kg]
+  // The translational kinetic energy relative to the box [J] and the fastest spin [rad/s]: a grain
+  // spinning in place adds to kinetic_energy but moves no mass.
+  double kinetic_energy_box = 0, max_spin = 0;
 };
 
 /// The surface profile across the box's length (box frame) at one tilt angle.
