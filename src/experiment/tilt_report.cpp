@@ -47,7 +47,8 @@ analysis::SlipMonitor detector(const TiltOutcome& out) {
   return m;
 }
 
-// The box's content at the tilt's start (the grains inside it, the box level), the kinetic energy
+// The box's content at the tilt's start (the grains inside it, the box level, those standing up to a
+// grain diameter over the rim of the bed struck level included), the kinetic energy
 // then, the particle-steps, and the status.
 void measure_tilt_start(TiltOutcome& out, const TiltRunRecord& rec) {
   const TiltExperiment& x = out.experiment;
@@ -55,7 +56,7 @@ void measure_tilt_start(TiltOutcome& out, const TiltRunRecord& rec) {
   if (rec.before) {
     const auto& b = *rec.before;
     for (std::size_t i = 0; i < b.x.size(); ++i)
-      if (geometry::inside_box(x.box, b.x[i])) out.content_mass += b.mass[i], ++out.particles;
+      if (geometry::inside_box(x.box, b.x[i], x.base.particle.diameter)) out.content_mass += b.mass[i], ++out.particles;
     out.kinetic_energy_at_tilt_start = b.kinetic_energy;
   }
   for (const auto& r : out.phases) out.particle_steps += r.particle_steps;

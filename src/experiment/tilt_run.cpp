@@ -99,13 +99,13 @@ TiltFrame grab(const dem::Simulation& s) {
   return {s.time(), s.stats().kinetic_energy, s.particles().id, s.particles().x, s.particles().mass};
 }
 
-// Mass and count of the grains inside the box (box frame).
+// Mass and count of the grains inside the box (box frame), a grain diameter over the rim included.
 double mass_in_box(const TiltExperiment& x, const std::vector<Vec3>& xw, const std::vector<double>& m,
                    const HoldPose& pose, std::size_t* count) {
   double mass = 0;
   std::size_t n = 0;
   for (std::size_t i = 0; i < xw.size(); ++i)
-    if (geometry::inside_box(x.box, analysis::to_hold_frame(pose, xw[i]))) mass += m[i], ++n;
+    if (geometry::inside_box(x.box, analysis::to_hold_frame(pose, xw[i]), x.base.particle.diameter)) mass += m[i], ++n;
   if (count) *count = n;
   return mass;
 }

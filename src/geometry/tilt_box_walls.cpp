@@ -87,8 +87,9 @@ dem::WallGroup build_tilt_box_walls(const TiltBoxDimensions& d, int wall_materia
   return g;
 }
 
-bool inside_box(const TiltBoxDimensions& d, const Vec3& x) {
-  return x.x() >= 0 && x.x() <= d.length && x.y() >= 0 && x.y() <= d.width && x.z() >= 0 && x.z() <= d.height;
+bool inside_box(const TiltBoxDimensions& d, const Vec3& x, double above_rim) {
+  return x.x() >= 0 && x.x() <= d.length && x.y() >= 0 && x.y() <= d.width && x.z() >= 0 &&
+         x.z() <= d.height + above_rim;
 }
 
 }  // namespace cs::geometry

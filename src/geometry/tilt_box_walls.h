@@ -36,7 +36,8 @@ std::vector<double> bar_centres(double extent, double pitch);
 /// as polygons, and the grating as one mesh (bar tops and the bars' faces into the openings).
 dem::WallGroup build_tilt_box_walls(const TiltBoxDimensions& d, int wall_material);
 
-/// Is the box-frame point inside the box (between its walls, above its floor, below its rim)?
-bool inside_box(const TiltBoxDimensions& d, const dem::Vec3& x_box);
+/// Is the box-frame point inside the box: between its walls, above its floor and below its rim by
+/// up to `above_rim` over it (a grain of a bed struck level may stand a little above the rim)?
+bool inside_box(const TiltBoxDimensions& d, const dem::Vec3& x_box, double above_rim = 0);
 
 }  // namespace cs::geometry
