@@ -6,6 +6,9 @@
 #include <sstream>
 
 #include "common/files.h"
+#include "common/hash.h"
+#include "experiment/experiment.h"
+#include "experiment/sequence.h"
 #include "experiment/run_files.h"
 
 namespace cs::experiment {
@@ -121,6 +124,15 @@ nlohmann::json CheckpointSchedule::summary() const {
   return {{"written", written_},
           {"every_s", every_ ? nlohmann::json(*every_) : nlohmann::json(nullptr)},
           {"resumes", resumes_}};
+}
+
+std::vector<ResumeInput> experiment_resume_inputs(const Experiment& e, const std::string& as_run) {
+  std::vector<ResumeInput> in = {{"seed", e.seed, ""}, {"threads", e.threads, ""}};
+  const nlohmann::json parameters = run_parameters_json(e);
+  for (const auto& [k, v] : parameters.items()) in.push_back({k, v, ""});
+  const std::string hash = fnv1a_hex(as_run);
+  in.push_back({"experiment", hash, e.source.string() + " (hash " + hash + " of the experiment as run)"});
+  return in;
 }
 
 }  // namespace cs::experiment

@@ -67,6 +67,11 @@ struct ResumeInput {
 };
 /// The inputs as a checkpoint keeps them (an array, in the order they are checked).
 nlohmann::json resume_inputs_json(const std::vector<ResumeInput>& inputs);
+struct Experiment;
+/// What a resume of a hold or tilt run must repeat, in the order checked: seed, threads, the
+/// material and numerics of summary.json's "parameters" (mu_s, mu_r, ...), then the whole
+/// experiment as run (`as_run`, compared by its hash).
+std::vector<ResumeInput> experiment_resume_inputs(const Experiment& e, const std::string& as_run);
 /// InputError naming the first input that differs, with the checkpoint's value and this run's
 /// (also an input this run has that the checkpoint lacks).
 void check_resume_inputs(const std::string& where, const nlohmann::json& saved, const std::vector<ResumeInput>& now);

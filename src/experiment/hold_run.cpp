@@ -157,18 +157,6 @@ HoldSample sample_from_json(const nlohmann::json& a) {
   return r;
 }
 
-// What a resume must repeat, in the order checked: seed, threads, the material and numerics of
-// summary.json's "parameters" (mu_s, mu_r, ...), then the whole experiment as run (its hash).
-std::vector<ResumeInput> hold_resume_inputs(const HoldExperiment& h, const std::string& as_run) {
-  const Experiment& e = h.base;
-  std::vector<ResumeInput> in = {{"seed", e.seed, ""}, {"threads", e.threads, ""}};
-  const nlohmann::json parameters = run_parameters_json(e);
-  for (const auto& [k, v] : parameters.items()) in.push_back({k, v, ""});
-  const std::string hash = fnv1a_hex(as_run);
-  in.push_back({"experiment", hash, e.source.string() + " (hash " + hash + " of the experiment as run)"});
-  return in;
-}
-
 // Where the run starts: at the beginning, or (--resume) at a checkpoint with everything above the
 // engine that it saved.
 struct HoldStart {
@@ -349,7 +337,7 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
   Progress progress(!opt.quiet);
   check_checkpoint_options(opt.out_dir, opt.checkpoint_every, opt.resume);
   const std::string as_run = to_toml(e, "");
-  const std::vector<ResumeInput> inputs = hold_resume_inputs(h, as_run);
+  const std::vector<ResumeInput> inputs = experiment_resume_inputs(h.base, as_run);
 
   HoldStart start;
   start.spout_bottom = h.loading.clearance;

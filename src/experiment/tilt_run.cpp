@@ -209,17 +209,6 @@ TiltFrame frame_from_json(const nlohmann::json& j, const std::string& where) {
   return f;
 }
 
-// What a resume must repeat: seed, threads, the run's parameters, the experiment as run (its hash).
-std::vector<ResumeInput> tilt_resume_inputs(const TiltExperiment& x, const std::string& as_run) {
-  const Experiment& e = x.base;
-  std::vector<ResumeInput> in = {{"seed", e.seed, ""}, {"threads", e.threads, ""}};
-  const nlohmann::json parameters = run_parameters_json(e);
-  for (const auto& [k, v] : parameters.items()) in.push_back({k, v, ""});
-  const std::string hash = fnv1a_hex(as_run);
-  in.push_back({"experiment", hash, e.source.string() + " (hash " + hash + " of the experiment as run)"});
-  return in;
-}
-
 // Where the run starts: at the beginning, or (--resume) at a checkpoint with what it saved above
 // the engine.
 struct TiltStart {
@@ -357,7 +346,7 @@ TiltOutcome run_tilt(const TiltExperiment& e0, const RigOverrides& o, const Tilt
   const Experiment& e = x.base;
   Progress progress(!opt.quiet);
   check_checkpoint_options(opt.out_dir, opt.checkpoint_every, opt.resume);
-  const std::vector<ResumeInput> inputs = tilt_resume_inputs(x, to_toml(e, ""));
+  const std::vector<ResumeInput> inputs = experiment_resume_inputs(x.base, to_toml(e, ""));
 
   TiltStart start;
   start.region_bottom = x.fill.clearance;
