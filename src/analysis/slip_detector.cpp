@@ -190,13 +190,7 @@ nlohmann::json SlipMonitor::sensitivity(double t_from, double t_until) const {
       r["onset_above_baseline"] = onset_above_baseline(t_from, t_until, sf, mf, df).to_json();
     j.push_back(r);
   };
-  add("rule", 1, 1, 1);
-  add("speed x0.5", 0.5, 1, 1);
-  add("speed x2", 2, 1, 1);
-  add("mass x0.5", 1, 0.5, 1);
-  add("mass x2", 1, 2, 1);
-  add("duration x0.5", 1, 1, 0.5);
-  add("duration x2", 1, 1, 2);
+  for (const SlipRuleVariant& v : kSlipRuleVariants) add(v.name, v.speed, v.mass, v.duration);
   return j;
 }
 

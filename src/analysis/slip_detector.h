@@ -50,6 +50,20 @@ struct SlipRule {
   nlohmann::json to_json() const;
 };
 
+/// The rule's one-at-a-time variants that every onset is reported beside: the rule itself, then
+/// each of speed, mass and duration halved and doubled (factors on the rule's values).
+struct SlipRuleVariant {
+  const char* name;
+  double speed, mass, duration;
+};
+inline constexpr std::array<SlipRuleVariant, 7> kSlipRuleVariants{{{"rule", 1, 1, 1},
+                                                                   {"speed x0.5", 0.5, 1, 1},
+                                                                   {"speed x2", 2, 1, 1},
+                                                                   {"mass x0.5", 1, 0.5, 1},
+                                                                   {"mass x2", 1, 2, 1},
+                                                                   {"duration x0.5", 1, 1, 0.5},
+                                                                   {"duration x2", 1, 1, 2}}};
+
 struct SlipOnset {
   bool found = false;
   double time = std::numeric_limits<double>::quiet_NaN();   // [s]

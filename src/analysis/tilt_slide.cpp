@@ -54,13 +54,7 @@ nlohmann::json slide_rule_grid(const SlipMonitor& m, double t_from, double t_to)
     v["variant"] = what;
     one.push_back(v);
   };
-  add("rule", 1, 1, 1);
-  add("speed x0.5", 0.5, 1, 1);
-  add("speed x2", 2, 1, 1);
-  add("mass x0.5", 1, 0.5, 1);
-  add("mass x2", 1, 2, 1);
-  add("duration x0.5", 1, 1, 0.5);
-  add("duration x2", 1, 1, 2);
+  for (const SlipRuleVariant& v : kSlipRuleVariants) add(v.name, v.speed, v.mass, v.duration);
   const bool any = found > 0;
   return {{"grid", "speed, mass and duration each x0.5, x1, x2 (27 rules)"},
           {"rules", grid},
