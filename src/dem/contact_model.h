@@ -174,14 +174,29 @@ struct MindlinTangentialHistory {
 /// angular velocity without its normal (torsion) part; M = M_prev + kr w_r dt, kr = kt R*^2;
 /// |M| limited to mu_r R* |Fn| and the limited value stored; no viscous part.
 /// Returns the torque on i (-M).
+///
+/// LIGGGHTS 3.8 adds to the stored M_prev as it is: when the contact's normal turns (a grain
+/// rolling over another, a box tilting), M_prev keeps a part along the new normal, which twists
+/// the grain about its contact and which nothing resists (one contact's friction exerts no torque
+/// along its own normal), so a grain resting on one contact in a turning box spins up without
+/// bound (results/tilt/README.md: 1.8e4 rad/s). With `tangent_plane` = 1 (the material table's
+/// rolling_torque_in_tangent_plane) M_prev is first turned into the current tangent plane,
+/// M_prev - (M_prev . n) n, as the tangential displacement is (Eq. 11 and its projection, above);
+/// with 0 the result is LIGGGHTS' bit for bit (a select, not a product).
 struct Epsd2Rolling {
   struct Coefficients {
     double mu_r = 0;
+    double tangent_plane = 0;  // 1: the stored torque projected into the tangent plane first
     template <class F>
-    [[gnu::always_inline]] void visit(F&& f) { f(mu_r); }
+    [[gnu::always_inline]] void visit(F&& f) {
+      f(mu_r);
+      f(tangent_plane);
+    }
   };
-  static constexpr int kCoefficients = 1;
-  static Coefficients from(const PairProperties& p) { return {p.mu_r}; }
+  static constexpr int kCoefficients = 2;
+  static Coefficients from(const PairProperties& p) {
+    return {p.mu_r, p.rolling_torque_in_tangent_plane ? 1.0 : 0.0};
+  }
 
   /// The stored rolling torque M_r (3 doubles).
   static constexpr int kHistory = 3;
@@ -200,7 +215,8 @@ struct Epsd2Rolling {
     V& roll = h.roll;
     const V wr_t = k.w_rel - k.w_rel.dot(k.n) * k.n;
     const double kr = kt * k.Reff * k.Reff;
-    const V M_spring = roll + wr_t * (dt * kr);
+    const V roll_prev = select<V>(c.tangent_plane != 0.0, roll - roll.dot(k.n) * k.n, roll);
+    const V M_spring = roll_prev + wr_t * (dt * kr);
     const double M_mag2 = M_spring.squaredNorm();
     const double M_max = std::fabs(Fn) * k.Reff * c.mu_r;
     const V M = select<V>(M_mag2 > M_max * M_max, M_spring * (M_max / std::sqrt(M_mag2)), M_spring);

@@ -55,6 +55,11 @@ void MaterialTable::set_pair(int a, int b, double e, double mu, double mu_r) {
   rebuild();
 }
 
+void MaterialTable::set_rolling_torque_in_tangent_plane(bool on) {
+  rolling_tangent_plane_ = on;
+  rebuild();
+}
+
 void MaterialTable::rebuild() {
   n_ = size();
   table_.assign(n_ * n_, {});
@@ -79,6 +84,7 @@ void MaterialTable::rebuild() {
       c.mu_r = o.mu_r;
     }
   for (auto& c : table_) {
+    c.rolling_torque_in_tangent_plane = rolling_tangent_plane_;
     c.beta = beta_from_restitution(c.restitution);
     c.law = ContactModel::from(c);
   }

@@ -38,6 +38,10 @@ class MaterialTable {
   int size() const { return static_cast<int>(materials_.size()); }
   int find(const std::string& name) const;  // -1 if absent
   const PairCoefficients& pair(int a, int b) const { return table_[a * n_ + b]; }
+  /// EPSD2's stored rolling torque for every pair: as LIGGGHTS 3.8 keeps it (false, the default)
+  /// or turned into the contact's current tangent plane first (true; contact_model.h, Epsd2Rolling).
+  void set_rolling_torque_in_tangent_plane(bool on);
+  bool rolling_torque_in_tangent_plane() const { return rolling_tangent_plane_; }
 
  private:
   void rebuild();
@@ -46,6 +50,7 @@ class MaterialTable {
   std::vector<Override> overrides_;
   std::vector<PairCoefficients> table_;
   int n_ = 0;
+  bool rolling_tangent_plane_ = false;
 };
 
 void validate(const Material& m);

@@ -14,6 +14,9 @@ struct PairProperties {
   double beta = 0;              // Eq. (15), <= 0
   double restitution = 1;       // e in (0, 1]
   double mu = 0, mu_r = 0;      // Coulomb friction, rolling friction
+  // EPSD2's stored rolling torque: kept as stored (false: LIGGGHTS 3.8's rolling_model_epsd2.h)
+  // or first turned into the contact's current tangent plane (true; contact_model.h).
+  bool rolling_torque_in_tangent_plane = false;
 };
 
 double effective_youngs(double Y1, double nu1, double Y2, double nu2);

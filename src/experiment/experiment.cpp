@@ -186,6 +186,13 @@ void read_particle_and_materials(TableReader& root, Experiment& e) {
   e.particle_material.density = e.particle.density;
   e.wall_material = read_material(mats.table("wall"), "wall", true, &e.wall_rolling_from_particle);
   e.wall_material.density = e.particle.density;  // unused by walls
+  // EPSD2's stored rolling torque (src/dem/contact_model.h, Epsd2Rolling): "liggghts-3.8" keeps it
+  // as stored (LIGGGHTS 3.8, the default); "tangent-plane" turns it into the contact's current
+  // tangent plane first, so that a grain cannot spin up about a contact whose normal turns.
+  const std::string frame = mats.string_or("rolling_torque_frame", "liggghts-3.8");
+  require(frame == "liggghts-3.8" || frame == "tangent-plane", mats.path("rolling_torque_frame"),
+          "\"" + frame + "\"", "must be \"liggghts-3.8\" or \"tangent-plane\"");
+  e.rolling_torque_in_tangent_plane = frame == "tangent-plane";
   mats.finish();
 }
 

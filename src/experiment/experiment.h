@@ -79,6 +79,7 @@ struct Experiment {
   dem::Material particle_material;  // particle-particle: restitution, friction mu_s, rolling mu_r
   dem::Material wall_material;      // its restitution/friction/rolling are the particle-wall pair's
   bool wall_rolling_from_particle = true;
+  bool rolling_torque_in_tangent_plane = false;  // [materials] rolling_torque_frame = "tangent-plane"
   FeedSpec feed;
   Numerics numerics;
   AtRestRule at_rest;

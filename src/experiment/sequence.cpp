@@ -136,6 +136,7 @@ Scenario engine_scenario(const Experiment& e, int threads, std::array<bool, 3> p
   s.allow_unsafe_dt = e.numerics.allow_unsafe_dt;
   s.periodic = periodic;
   dem::MaterialTable mats;
+  mats.set_rolling_torque_in_tangent_plane(e.rolling_torque_in_tangent_plane);
   Scenario sc;
   sc.particle_material = mats.add(e.particle_material);
   sc.wall_material = mats.add(e.wall_material);

@@ -75,6 +75,9 @@ void write_material_section(std::ostream& os, const Experiment& e) {
           "LIGGGHTS hertz needs a restitution in (0, 1]");
   require(wm.restitution > 0 && wm.restitution <= 1, "materials.wall.restitution", wm.restitution,
           "LIGGGHTS hertz needs a restitution in (0, 1]");
+  require(!e.rolling_torque_in_tangent_plane, "materials.rolling_torque_frame", "\"tangent-plane\"",
+          "LIGGGHTS 3.8's epsd2 keeps the stored rolling torque as stored: only \"liggghts-3.8\" runs on "
+          "--engine liggghts");
   auto num = deck_number;
   // Material: Table 2 / section 5.2 values from the experiment file.
   os << "# material (particle-particle from materials.particle, particle-wall from materials.wall)\n";

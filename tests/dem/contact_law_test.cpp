@@ -102,6 +102,37 @@ TEST(Rolling, Epsd2LimitAndSign) {
   EXPECT_NEAR(r.roll_torque.z(), 0.0, 1e-15);   // the torsion part is removed
 }
 
+TEST(Rolling, Epsd2StoredTorqueTwistsAboutATurnedNormalUnlessTurnedIntoTheTangentPlane) {
+  // Saturate the stored torque with the normal along z and the relative rotation along x, then
+  // turn the normal 30 deg about y and hold the grains still (w_rel = 0). As LIGGGHTS 3.8 keeps
+  // it, the stored torque (along x) now has a part sin 30 |M| along the new normal: a twist about
+  // the contact that nothing resists. Turned into the new tangent plane first, it has none, and
+  // its tangential part is the same as before.
+  for (bool tangent : {false, true}) {
+    MaterialTable t = test::table(0.3, 0.5, 0.6);
+    t.set_rolling_torque_in_tangent_plane(tangent);
+    const PairCoefficients& c = t.pair(0, 0);
+    ContactKinematics k{Vec3::UnitZ(), 1e-4, 0.0125, 0.157, Vec3::Zero(), Vec3(5, 0, 0)};
+    ContactHistory h;
+    ContactResult r{};
+    for (int s = 0; s < 5000; ++s) r = ContactModel::evaluate(k, c.law, 1e-5, false, h);
+    const double M = r.roll_torque.norm();
+    ASSERT_NEAR(M, 0.6 * 0.0125 * r.normal_force, 1e-9);
+    const double a = 30.0 * kPi / 180.0;
+    const Vec3 n(std::sin(a), 0.0, std::cos(a));
+    ContactKinematics turned{n, 1e-4, 0.0125, 0.157, Vec3::Zero(), Vec3::Zero()};
+    r = ContactModel::evaluate(turned, c.law, 1e-5, false, h);
+    const Vec3 tangential = r.roll_torque - r.roll_torque.dot(n) * n;
+    if (tangent) {
+      EXPECT_NEAR(r.roll_torque.dot(n), 0.0, 1e-12 * M);
+    } else {
+      EXPECT_NEAR(std::fabs(r.roll_torque.dot(n)), std::sin(a) * M, 1e-9 * M);
+    }
+    EXPECT_NEAR(tangential.norm(), std::cos(a) * M, 1e-9 * M);
+    EXPECT_EQ(t.rolling_torque_in_tangent_plane(), tangent);
+  }
+}
+
 namespace {
 // A rolling piece with no coefficients and no history (no rolling resistance): what a new
 // sub-model needs is its own struct and the line that composes the law.
@@ -132,7 +163,7 @@ TEST(GranularModel, ALawComposedWithAnotherRollingPieceNeedsOnlyThatPiece) {
   // rolling torque; the composed law's counts follow from its pieces.
   using NoRollingLaw = GranularModel<HertzNormal, ViscoelasticDamping, MindlinTangentialHistory, NoRolling>;
   static_assert(NoRollingLaw::kHistory == 3 && NoRollingLaw::kCoefficients == 5);
-  static_assert(ContactModel::kHistory == 6 && ContactModel::kCoefficients == 6);
+  static_assert(ContactModel::kHistory == 6 && ContactModel::kCoefficients == 7);
   MaterialTable t = test::table(0.3, 0.5, 0.0);
   const PairCoefficients& c = t.pair(0, 0);
   const NoRollingLaw::Coefficients cn = NoRollingLaw::from(c);

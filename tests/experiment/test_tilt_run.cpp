@@ -6,6 +6,7 @@
 // angle's search range, an unknown key) in-process.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -56,6 +57,44 @@ std::string short_tilt_text() {
   s = cs::test::replace_once(s, "max_time = 25.2", "max_time = 3.5");
   s = cs::test::replace_once(s, "max_tilt_deg = 75.0", "max_tilt_deg = 10.0");
   return cs::test::replace_once(s, "search_range_deg = [0.0, 75.0]", "search_range_deg = [0.0, 10.0]");
+}
+
+// The test box tilted to 40 deg (below its slide) with EPSD2's stored rolling torque kept as
+// LIGGGHTS 3.8 keeps it and turned into the tangent plane (materials.rolling_torque_frame): the
+// fastest spin of any grain while the bed is at rest in the turning box. As LIGGGHTS keeps it,
+// grains resting on one contact spin up about its turning normal (155 rad/s by 20 deg at
+// (0.7, 0.6), 2026-12-22: a surface speed of 8 m/s in a bed at rest); turned into the tangent plane,
+// none spins faster than 11 rad/s. 30 rad/s is a 100 mm grain rolling at 1.5 m/s.
+TEST(TiltRun, RollingTorqueInTheTangentPlaneStopsGrainsSpinningUpInTheTurningBox) {
+  auto max_spin_to_40_deg = [](bool tangent) {
+    std::string s = cs::test::experiment_text("tilt-box-test");
+    s = cs::test::replace_once(s, "max_time = 25.2", "max_time = 13.5");
+    s = cs::test::replace_once(s, "max_tilt_deg = 75.0", "max_tilt_deg = 40.0");
+    s = cs::test::replace_once(s, "search_range_deg = [0.0, 75.0]", "search_range_deg = [0.0, 40.0]");
+    if (tangent)
+      s = cs::test::replace_once(s, "[materials.particle]",
+                                 "[materials]\nrolling_torque_frame = \"tangent-plane\"\n\n[materials.particle]");
+    const TiltExperiment e = parse_tilt_experiment(s, "tilt-40.toml");
+    EXPECT_EQ(e.base.rolling_torque_in_tangent_plane, tangent);
+    RigOverrides o;
+    o.mu_s = 0.7;
+    o.mu_r = 0.6;
+    o.threads = 1;
+    TiltOptions opt;
+    opt.quiet = true;
+    const TiltOutcome r = run_tilt(e, o, opt);
+    double spin = 0, last_angle = 0;
+    for (const TiltSample& x : r.series)
+      if (x.phase == "tilt") {
+        spin = std::max(spin, x.max_spin);
+        last_angle = std::max(last_angle, x.angle);
+      }
+    EXPECT_GT(cs::rad2deg(last_angle), 39.0);
+    return spin;
+  };
+  const double kept = max_spin_to_40_deg(false), turned = max_spin_to_40_deg(true);
+  EXPECT_LT(turned, 30.0) << "tangent plane: " << turned << " rad/s";
+  EXPECT_GT(kept, 60.0) << "as LIGGGHTS 3.8 keeps it: " << kept << " rad/s (the spin-up this test shows)";
 }
 
 TEST(TiltRun, ResumedFromACheckpointEndsBitForBitAsTheUninterruptedRun) {
@@ -146,6 +185,9 @@ TEST(TiltExperimentFile, UnknownKeyAndOtherBadInputAreRefused) {
             std::string::npos);
   EXPECT_NE(error_of("max_time = 25.2", "max_time = 15.0").find("phases.tilt.max_time = 15"), std::string::npos);
   EXPECT_NE(error_of("strike_phase = \"rest\"", "strike_phase = \"gone\"").find("fill.strike_phase = \"gone\""),
+            std::string::npos);
+  EXPECT_NE(error_of("[materials.particle]", "[materials]\nrolling_torque_frame = \"sideways\"\n[materials.particle]")
+                .find("materials.rolling_torque_frame = \"sideways\": must be"),
             std::string::npos);
   EXPECT_NE(error_of("hi = [1.3, 0.9, 1.5]", "hi = [1.3, 0.9, 1.2]").find("domain.lo/hi"), std::string::npos);
 }
