@@ -11,9 +11,19 @@
 namespace cs::calib {
 
 CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase& db, const CalibrationOptions& o) {
+  return calibrate(join_measured({m}), {&ev}, db, o);
+}
+
+CalibrationResult calibrate(const JointMeasured& j, const std::vector<Evaluator*>& evs, RunDatabase& db,
+                            const CalibrationOptions& o) {
   auto t0 = std::chrono::steady_clock::now();
+  if (evs.size() != j.experiments.size() || evs.empty())
+    throw std::logic_error("calibrate: one evaluator per experiment");
+  const MeasuredAngles& m = j.merged;
+  Evaluator& ev = *evs.front();
   Box box = checked_box(o, ev.parameter_names());
-  Objective obj = make_objective(m, o.targets, {});
+  for (std::size_t e = 1; e < evs.size(); ++e) checked_box(o, evs[e]->parameter_names());  // settable on each
+  Objective obj = make_objective(j, o.targets, {});
   // origin: identifies this calibration (same targets, method, space) so a resumed one replays
   std::string origin = calibration_origin(o, box, obj);
 
@@ -21,7 +31,9 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   check_verify_budget(o.budget, o.verify);
   CalibrationOptions search = o;
   if (o.budget >= 0) search.budget = o.budget - o.verify;  // (negative: unlimited)
-  Calibrator c(m, ev, db, search, box, obj, origin);
+  std::vector<std::string> labels;
+  for (auto& x : j.experiments) labels.push_back(x.label);
+  Calibrator c(m, evs, labels, db, search, box, obj, origin);
   auto a = o.method == "nlopt" ? c.run_nlopt() : c.run_surrogate();
   if (a.sol.p.empty())
     throw std::runtime_error(o.from_database
@@ -63,6 +75,28 @@ CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase&
   }
   r.simulated_at_best = a.pred;
   r.simulated_se = a.pred_sigma;
+  r.sigma = a.sigma;
+  for (std::size_t k = 0; k < r.objective.quantities.size(); ++k) {
+    const std::size_t e = r.objective.experiment_of(k);
+    std::string q = r.objective.quantities[k];
+    if (j.joint()) q = q.substr(j.experiments[e].label.size() + 1);  // "label/quantity"
+    r.target_experiment.push_back(j.joint() ? j.experiments[e].experiment
+                                            : (o.experiment.empty() ? m.experiment_path.generic_string() : o.experiment));
+    r.target_quantity.push_back(q);
+  }
+  if (j.joint()) {
+    r.experiments = nlohmann::json::array();
+    for (std::size_t e = 0; e < j.experiments.size(); ++e) {
+      std::vector<std::string> files;
+      for (auto& f : j.experiments[e].files) files.push_back(f.generic_string());
+      r.experiments.push_back({{"label", j.experiments[e].label},
+                               {"experiment", j.experiments[e].experiment},
+                               {"kind", j.experiments[e].kind},
+                               {"experiment_hash", evs[e]->experiment_hash()},
+                               {"measured_files", files}});
+    }
+    for (auto& f : j.files) r.measured_files.push_back(f.source.generic_string());
+  }
   for (auto& sf : a.surf) r.surrogate_residual_sd.push_back(sf.rms());
   r.runs = c.used;
   r.history = c.history;

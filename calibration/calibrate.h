@@ -19,6 +19,7 @@
 
 #include "calibration/box.h"
 #include "calibration/identifiability.h"
+#include "calibration/joint.h"
 #include "calibration/measured.h"
 #include "calibration/objective.h"
 #include "calibration/options.h"
@@ -38,6 +39,14 @@ struct CalibrationResult {
   InverseSolution surrogate;               // the final surrogate LSQ solution
   std::vector<double> simulated_at_best;   // surrogate prediction at the recovered set, per target
   std::vector<double> simulated_se;        // its uncertainty (sqrt(se^2 + scatter^2))
+  std::vector<double> sigma;               // per target: the final inverse problem's sigma (chi2_surrogate's)
+  // Per target: its experiment (as named, the calibration.json "experiment" with one) and its
+  // quantity as the experiment reports it (chi2_contributions).
+  std::vector<std::string> target_experiment, target_quantity;
+  // A joint calibration's experiments ({label, experiment, kind, experiment_hash, measured_files}),
+  // and all its measured files; empty with one experiment.
+  nlohmann::json experiments;
+  std::vector<std::string> measured_files;
   std::vector<double> surrogate_residual_sd;  // per target: the final surface's weighted residual rms
   std::vector<UsedRun> runs;               // every run the calibration used, in order
   std::vector<HistoryPoint> history;
@@ -60,12 +69,17 @@ struct CalibrationResult {
 };
 
 CalibrationResult calibrate(const MeasuredAngles& m, Evaluator& ev, RunDatabase& db, const CalibrationOptions& o);
+/// A joint calibration: one evaluator per experiment of j (evs[i] runs j.experiments[i]); the free
+/// parameters must be settable on each. With one experiment the same as calibrate(j.merged, ...).
+/// The first experiment gives the material file's base material and calibration.json's "experiment".
+CalibrationResult calibrate(const JointMeasured& j, const std::vector<Evaluator*>& evs, RunDatabase& db,
+                            const CalibrationOptions& o);
 
 /// calibration.json's object (CalibrationResult::json) from the rest of the result; wall_seconds
 /// as r has it.
 nlohmann::json calibration_json(const CalibrationResult& r, const MeasuredAngles& m, const CalibrationOptions& o);
 
-/// calibration.json, evaluations.csv, convergence.csv, fit.csv, region.csv, material.toml
+/// calibration.json, evaluations.csv, convergence.csv, fit.csv, chi2_contributions.csv, region.csv, material.toml
 /// (+ PNGs via scripts/plot_calibration.py when python/matplotlib are there).
 void write_calibration_outputs(const CalibrationResult& r, const MeasuredAngles& m, const CalibrationOptions& o,
                                const std::filesystem::path& dir, bool plots = true);

@@ -1,7 +1,8 @@
 // cargoslip calibration: the output of a calibration: calibration.json's object (calibration_json)
 // and the output folder: calibration.json, evaluations.csv, convergence.csv, fit.csv (fitted vs
-// measured), region.csv (the 95% ellipse), likelihood_region.csv (the global surrogate's chi2 on
-// its grid), material.toml, and the plots made by scripts/plot_calibration.py.
+// measured), chi2_contributions.csv (each target's share of the final chi2), region.csv (the 95%
+// ellipse), likelihood_region.csv (the global surrogate's chi2 on its grid), material.toml, and the
+// plots made by scripts/plot_calibration.py.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -96,6 +97,27 @@ json fit_json(const CalibrationResult& r) {
   return fit;
 }
 
+// Each target's share of the final chi2 (chi2_surrogate): ((fitted - measured) / sigma)^2, fitted
+// the final surrogate at the recovered set, sigma the inverse problem's (the target's uncertainty,
+// one run's scatter or the surface's misfit, and the surface's standard error, combined).
+json chi2_contributions_json(const CalibrationResult& r) {
+  json out = json::array();
+  for (std::size_t k = 0; k < r.objective.quantities.size(); ++k) {
+    const double fitted = k < r.simulated_at_best.size() ? r.simulated_at_best[k] : NAN;
+    const double sigma = k < r.sigma.size() ? r.sigma[k] : NAN;
+    const double measured = r.objective.targets[k].value;
+    const double z = (fitted - measured) / sigma;
+    auto finite_or_null = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+    out.push_back({{"experiment", k < r.target_experiment.size() ? r.target_experiment[k] : std::string()},
+                   {"target", k < r.target_quantity.size() ? r.target_quantity[k] : r.objective.quantities[k]},
+                   {"measured", measured},
+                   {"fitted", finite_or_null(fitted)},
+                   {"sigma", finite_or_null(sigma)},
+                   {"contribution", finite_or_null(z * z)}});
+  }
+  return out;
+}
+
 json verification_json(const std::optional<Verification>& verification) {
   if (!verification) return nullptr;
   const Verification& v = *verification;
@@ -156,6 +178,10 @@ nlohmann::json calibration_json(const CalibrationResult& r, const MeasuredAngles
   j["method"] = o.method == "nlopt" ? "nlopt:" + o.global + "+" + o.local : "surrogate";
   j["experiment"] = o.experiment.empty() ? m.experiment_path.generic_string() : o.experiment;
   j["experiment_hash"] = r.experiment_hash;
+  if (!r.experiments.empty()) {  // a joint calibration: every experiment, and every measured file
+    j["experiments"] = r.experiments;
+    j["measured_files"] = r.measured_files;
+  }
   j["free"] = box.names;
   json bj;
   for (std::size_t k = 0; k < box.size(); ++k) bj[box.names[k]] = {box.lo[k], box.hi[k]};
@@ -182,6 +208,7 @@ nlohmann::json calibration_json(const CalibrationResult& r, const MeasuredAngles
   j["thresholds"] = {{"identifiable_interval_fraction_of_bounds", o.identifiable_fraction},
                      {"valley_axis_ratio", o.valley_ratio}};
   j["fit"] = fit_json(r);
+  j["chi2_contributions"] = chi2_contributions_json(r);
   j["verification"] = verification_json(r.verification);
   j["warnings"] = r.region.warnings;
   if (o.from_database) {  // (only then: a calibration that ran keeps its calibration.json as it was)
@@ -215,10 +242,18 @@ std::string material_toml(const CalibrationResult& r, const MeasuredAngles& m, c
   const auto wall_rolling = p.find("wall_rolling_friction");
   const double wall_mu_r = wall_rolling != p.end() ? wall_rolling->second : p.at("mu_r");
   std::ostringstream os;
-  os << "# Material calibrated by cargoslip " << cs::version() << " (" << r.json.value("method", "") << ") against "
-     << (m.source.empty() ? std::string("(measured)") : m.source.generic_string()) << "\n"
-     << "# experiment = " << r.json.value("experiment", m.experiment) << " (hash "
-     << r.json.value("experiment_hash", "") << ")\n";
+  os << "# Material calibrated by cargoslip " << cs::version() << " (" << r.json.value("method", "") << ") against ";
+  if (r.measured_files.empty()) {
+    os << (m.source.empty() ? std::string("(measured)") : m.source.generic_string()) << "\n"
+       << "# experiment = " << r.json.value("experiment", m.experiment) << " (hash "
+       << r.json.value("experiment_hash", "") << ")\n";
+  } else {  // a joint calibration; the material not calibrated is the first experiment's
+    for (std::size_t i = 0; i < r.measured_files.size(); ++i) os << (i ? ", " : "") << r.measured_files[i];
+    os << " jointly\n";
+    for (auto& x : r.experiments)
+      os << "# experiment = " << x["experiment"].get<std::string>() << " (" << x["kind"].get<std::string>()
+         << ", hash " << x["experiment_hash"].get<std::string>() << ")\n";
+  }
   std::string calibrated;
   for (std::size_t j = 0; j < r.box.size(); ++j) calibrated += (j ? ", " : "") + r.box.names[j];
   os << "# Calibrated: " << calibrated << "; everything else "
@@ -244,19 +279,31 @@ std::string material_toml(const CalibrationResult& r, const MeasuredAngles& m, c
 }
 
 // evaluations.csv: every run of the calibration, its parameters, quantities and messages.
+// A joint calibration's adds the experiment (its label) of each run and every kind's quantities;
+// chi2 is then the run's against its own experiment's targets.
 static std::string evaluations_csv(const CalibrationResult& r) {
+  const bool joint = !r.experiments.empty();
+  std::vector<std::string> quantities = known_quantities();
+  if (joint) quantities.insert(quantities.end(), tilt_quantities().begin(), tilt_quantities().end());
   std::ostringstream os;
-  os << "index,origin,iteration,seed,status,cached,chi2";
+  os << "index," << (joint ? "experiment," : "") << "origin,iteration,seed,status,cached,chi2";
   for (auto& n : r.box.names) os << "," << n;
-  for (auto& q : known_quantities()) os << "," << q;
+  for (auto& q : quantities) os << "," << q;
   os << ",wall_seconds,message\n";
   for (std::size_t i = 0; i < r.runs.size(); ++i) {
     const auto& rec = r.runs[i].run.record;
-    os << i << "," << rec.origin << "," << rec.iteration << "," << rec.seed << ","
+    os << i << ",";
+    if (joint) {
+      std::string label;
+      for (auto& x : r.experiments)
+        if (x["experiment_hash"].get<std::string>() == rec.experiment_hash) label = x["label"].get<std::string>();
+      os << label << ",";
+    }
+    os << rec.origin << "," << rec.iteration << "," << rec.seed << ","
        << status_name(rec.result.status) << "," << (r.runs[i].run.cached ? 1 : 0)
        << "," << num(r.runs[i].chi2);
     for (auto& n : r.box.names) os << "," << num(rec.params.count(n) ? rec.params.at(n) : NAN);
-    for (auto& q : known_quantities()) {
+    for (auto& q : quantities) {
       auto it = rec.result.values.find(q);
       os << "," << (it == rec.result.values.end() ? std::string("") : num(it->second));
     }
@@ -308,6 +355,17 @@ static std::string fit_csv(const CalibrationResult& r) {
   return os.str();
 }
 
+// chi2_contributions.csv: each target's share of the final chi2 (calibration.json's chi2_contributions).
+static std::string chi2_contributions_csv(const CalibrationResult& r) {
+  std::ostringstream os;
+  os << "experiment,target,measured,fitted,sigma,contribution\n";
+  auto n = [](const nlohmann::json& x) { return x.is_number() ? num(x.get<double>()) : std::string("nan"); };
+  for (auto& c : r.json["chi2_contributions"])
+    os << c["experiment"].get<std::string>() << "," << c["target"].get<std::string>() << "," << n(c["measured"]) << ","
+       << n(c["fitted"]) << "," << n(c["sigma"]) << "," << n(c["contribution"]) << "\n";
+  return os.str();
+}
+
 // region.csv: the 95% ellipse of the first two parameters (two or more, a finite covariance).
 static std::string region_csv(const CalibrationResult& r) {
   std::ostringstream os;
@@ -351,6 +409,7 @@ void write_calibration_outputs(const CalibrationResult& r, const MeasuredAngles&
   write_file_atomic(dir / "evaluations.csv", evaluations_csv(r));
   write_file_atomic(dir / "convergence.csv", convergence_csv(r));
   write_file_atomic(dir / "fit.csv", fit_csv(r));
+  write_file_atomic(dir / "chi2_contributions.csv", chi2_contributions_csv(r));
   if (r.box.size() >= 2 && r.covariance.allFinite())  // the 95% ellipse of the first two parameters
     write_file_atomic(dir / "region.csv", region_csv(r));
   else

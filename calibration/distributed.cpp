@@ -186,6 +186,8 @@ class Distributed::Dispatch : public Evaluator {
   std::string experiment_hash() const override { return d_.ev_.experiment_hash(); }
   std::vector<std::string> parameter_names() const override { return d_.ev_.parameter_names(); }
   std::map<std::string, double> base_material() const override { return d_.ev_.base_material(); }
+  std::string kind() const override { return d_.ev_.kind(); }
+  std::string experiment_name() const override { return d_.ev_.experiment_name(); }
 
  private:
   Distributed& d_;
@@ -323,6 +325,8 @@ json evaluate_and_record(Evaluator& ev, RunDatabase& db, const EvalRequest& req,
       res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     EvalRecord rec;
     rec.experiment_hash = hash;
+    rec.experiment = ev.experiment_name();
+    rec.experiment_kind = ev.kind();
     rec.code_version = cs::version();
     rec.origin = origin;
     rec.params = req.params;

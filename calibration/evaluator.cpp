@@ -5,9 +5,11 @@
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
+#include <toml++/toml.h>
 
 #include "calibration/synthetic_evaluator.h"
 #include "common/error.h"
+#include "common/files.h"
 #include "common/hash.h"
 
 namespace cs::calib {
@@ -17,8 +19,53 @@ EvaluatorFactory& rig_evaluator_factory() {
   return f;
 }
 
+EvaluatorFactory& tilt_evaluator_factory() {
+  static EvaluatorFactory f;
+  return f;
+}
+
 bool is_synthetic_experiment(const std::string& experiment) {
   return experiment == "synthetic" || experiment.rfind("synthetic:", 0) == 0;
+}
+
+bool is_synthetic_tilt_experiment(const std::string& experiment) {
+  return experiment == "synthetic-tilt" || experiment.rfind("synthetic-tilt:", 0) == 0;
+}
+
+bool is_analytic_experiment(const std::string& experiment) {
+  return is_synthetic_experiment(experiment) || is_synthetic_tilt_experiment(experiment);
+}
+
+const std::vector<std::string>& calibration_kinds() {
+  static const std::vector<std::string> k = {"rig", "tilt_box"};
+  return k;
+}
+
+const std::vector<std::string>& quantities_of_kind(const std::string& kind) {
+  if (kind == "tilt_box") return tilt_quantities();
+  if (kind == "rig") return known_quantities();
+  throw InputError("kind = \"" + kind + "\": not an experiment kind a calibration can fit (known: \"rig\", \"tilt_box\")");
+}
+
+std::string experiment_kind(const std::string& experiment) {
+  if (is_synthetic_experiment(experiment)) return "rig";
+  if (is_synthetic_tilt_experiment(experiment)) return "tilt_box";
+  const std::string text = read_file(experiment, "experiment");
+  toml::table root;
+  try {
+    root = toml::parse(text, experiment);
+  } catch (const toml::parse_error& e) {
+    throw InputError("experiment = " + experiment + ": TOML error: " + std::string(e.description()) + " (line " +
+                     std::to_string(e.source().begin.line) + ")");
+  }
+  auto kind = root["kind"].value<std::string>();
+  if (!kind) throw InputError("experiment = " + experiment + ": kind: missing (the experiment file must say its kind)");
+  const auto& known = calibration_kinds();
+  if (std::find(known.begin(), known.end(), *kind) == known.end())
+    throw InputError("experiment = " + experiment + ": kind = \"" + *kind +
+                     "\": not an experiment kind a calibration can fit (known: \"rig\", \"tilt_box\"; or the analytic "
+                     "\"synthetic\", \"synthetic-tilt\")");
+  return *kind;
 }
 
 std::unique_ptr<Evaluator> make_evaluator(const std::string& experiment, int threads) {
@@ -26,7 +73,16 @@ std::unique_ptr<Evaluator> make_evaluator(const std::string& experiment, int thr
     SyntheticConfig cfg = SyntheticConfig::parse(experiment == "synthetic" ? "" : experiment.substr(10));
     return std::make_unique<SyntheticRigEvaluator>(cfg);
   }
+  if (is_synthetic_tilt_experiment(experiment)) {
+    SyntheticTiltConfig cfg =
+        SyntheticTiltConfig::parse(experiment == "synthetic-tilt" ? "" : experiment.substr(15));
+    return std::make_unique<SyntheticTiltEvaluator>(cfg);
+  }
   auto& f = rig_evaluator_factory();
+  auto& t = tilt_evaluator_factory();
+  // Only where a tilt evaluator is installed is the file's kind read: a build (or test) with the rig
+  // evaluator alone hands every file to it, as before, and the rig evaluator checks the kind itself.
+  if (t && experiment_kind(experiment) == "tilt_box") return t(experiment, threads);
   if (!f)
     throw InputError("experiment = " + experiment +
                      ": rig evaluator not available in this build (use --experiment synthetic to exercise "
@@ -51,6 +107,11 @@ const std::vector<std::string>& known_quantities() {
   static const std::vector<std::string> q = {"alpha1",         "alpha2",           "beta1",
                                              "beta2",          "middle_mass_kg",   "discharge_time_s",
                                              "settled_left_deg", "settled_right_deg"};
+  return q;
+}
+
+const std::vector<std::string>& tilt_quantities() {
+  static const std::vector<std::string> q = {"slide_deg"};
   return q;
 }
 

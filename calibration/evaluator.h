@@ -57,6 +57,13 @@ class Evaluator {
   /// "mu_s", "mu_r", "wall_friction", and "wall_rolling_friction" unless the particle's mu_r
   /// applies at the walls too. Empty where the evaluator does not know it.
   virtual std::map<std::string, double> base_material() const { return {}; }
+  /// The kind of experiment it runs, as its experiment file's `kind` says: "rig" (the default;
+  /// the analytic "synthetic" too), "tilt_box" (the tilting box and "synthetic-tilt"), "hold". The
+  /// run database keeps it with every run.
+  virtual std::string kind() const { return "rig"; }
+  /// The experiment as named (its file's path, or the analytic model's name), for the run database;
+  /// empty where the evaluator does not know it.
+  virtual std::string experiment_name() const { return {}; }
 };
 
 using EvaluatorFactory =
@@ -65,13 +72,32 @@ using EvaluatorFactory =
 /// The settable global through which the rig evaluator is provided (set by the layer that
 /// knows the experiment room, e.g. at static-initialisation time in the CLI). Empty until then.
 EvaluatorFactory& rig_evaluator_factory();
+/// The same for the tilting box (experiment files of kind = "tilt_box"): its result is the slide
+/// angle, "slide_deg" [deg].
+EvaluatorFactory& tilt_evaluator_factory();
 
 /// True for "synthetic" and "synthetic:key=value,..." (see synthetic_evaluator.h): the names of
 /// the analytic stand-in, not of a file. A file merely named "synthetic-rig.toml" is a file.
 bool is_synthetic_experiment(const std::string& experiment);
+/// True for "synthetic-tilt" and "synthetic-tilt:key=value,...": the analytic stand-in for the
+/// tilting box (SyntheticTiltEvaluator).
+bool is_synthetic_tilt_experiment(const std::string& experiment);
+/// Either analytic stand-in: a name, not a file.
+bool is_analytic_experiment(const std::string& experiment);
 
-/// A synthetic experiment (is_synthetic_experiment) gives the analytic SyntheticRigEvaluator; anything else goes to rig_evaluator_factory(), and if that
-/// is unset: InputError "experiment = <path>: rig evaluator not available ...".
+/// The experiment kinds a calibration can fit, and the quantities each reports, in canonical order:
+/// "rig" (known_quantities()) and "tilt_box" (tilt_quantities()).
+const std::vector<std::string>& calibration_kinds();
+const std::vector<std::string>& quantities_of_kind(const std::string& kind);
+/// The kind of an experiment: "rig" for "synthetic", "tilt_box" for "synthetic-tilt", else its
+/// file's `kind` key. InputError naming the file (and the `kind` field and its value) when the file
+/// cannot be read, has no kind, or has a kind no calibration can fit.
+std::string experiment_kind(const std::string& experiment);
+
+/// A synthetic experiment (is_synthetic_experiment) gives the analytic SyntheticRigEvaluator,
+/// "synthetic-tilt" the SyntheticTiltEvaluator; a file goes by its kind (experiment_kind) to
+/// rig_evaluator_factory() or tilt_evaluator_factory(), and if that is unset: InputError
+/// "experiment = <path>: rig evaluator not available ...".
 std::unique_ptr<Evaluator> make_evaluator(const std::string& experiment, int threads);
 
 /// "mu_r=0.625 mu_s=0.625 seed=101": an evaluation's parameters (%.4g) and seed, for log lines.
@@ -83,5 +109,7 @@ std::string content_hash(const std::string& text);
 /// The quantity names the rig reports, in the canonical order (four angles, then extras).
 const std::vector<std::string>& known_quantities();
 bool is_angle(const std::string& quantity);
+/// The tilting box's: "slide_deg", the slide angle by the file's rule [deg].
+const std::vector<std::string>& tilt_quantities();
 
 }  // namespace cs::calib

@@ -61,11 +61,25 @@ MeasuredAngles parse_measured(const std::string& text, const std::filesystem::pa
       auto s = v.value<std::string>();
       if (!s) throw InputError("experiment: expected a string (path of the experiment file, or \"synthetic\")");
       m.experiment = *s;
-    } else if (key == "angles" || key == "extra" || key == "truth") {
+    } else if (key == "angles" || key == "extra" || key == "truth" || key == "targets") {
       if (!v.is_table()) throw InputError(key + ": expected a table [" + key + "]");
     } else {
-      throw InputError("measured file key = " + key + ": unknown (expected experiment, [angles], [extra], [truth])");
+      throw InputError("measured file key = " + key +
+                       ": unknown (expected experiment, [angles], [extra], [targets], [truth])");
     }
+  }
+  if (const toml::table* t = root["targets"].as_table()) {
+    if (root["angles"] || root["extra"])
+      throw InputError("measured file = " + where +
+                       ": [targets] beside [angles]/[extra]: a measured file gives a rig's angles in [angles] and "
+                       "[extra], another experiment's results in [targets], not both");
+    m.targets_section = true;
+    for (auto& [k, v] : *t) {
+      std::string key(k.str());
+      const bool deg = key.size() > 4 && key.compare(key.size() - 4, 4, "_deg") == 0;
+      m.targets[key] = read_target(v, "targets." + key, deg ? "deg" : "value", deg ? "uncertainty_deg" : "uncertainty");
+    }
+    if (m.targets.empty()) throw InputError("targets = (empty): [targets] must give at least one target");
   }
   if (const toml::table* a = root["angles"].as_table()) {
     for (auto& [k, v] : *a) {
@@ -75,7 +89,7 @@ MeasuredAngles parse_measured(const std::string& text, const std::filesystem::pa
     }
   }
   for (const char* a : {"alpha1", "alpha2", "beta1", "beta2"})
-    if (!m.targets.count(a))
+    if (!m.targets_section && !m.targets.count(a))
       throw InputError(std::string("angles.") + a + ": missing (all four angles alpha1, alpha2, beta1, beta2 are required)");
   if (const toml::table* x = root["extra"].as_table()) {
     for (auto& [k, v] : *x) {
@@ -104,10 +118,11 @@ MeasuredAngles parse_measured(const std::string& text, const std::filesystem::pa
     m.truth = tr;
   }
   require(!m.experiment.empty(), "experiment", "(missing)", "the measured file must name its experiment");
-  if (is_synthetic_experiment(m.experiment) || source.empty() || std::filesystem::path(m.experiment).is_absolute())
+  if (is_analytic_experiment(m.experiment) || source.empty() || std::filesystem::path(m.experiment).is_absolute())
     m.experiment_path = m.experiment;
   else
     m.experiment_path = source.parent_path() / m.experiment;
+  if (is_analytic_experiment(m.experiment)) check_kind(m, experiment_kind(m.experiment));
   return m;
 }
 
@@ -115,12 +130,64 @@ MeasuredAngles read_measured(const std::filesystem::path& path) {
   return parse_measured(read_file(path, "measured file"), path);
 }
 
+void check_kind(MeasuredAngles& m, const std::string& kind) {
+  const std::string where = "measured file = " + (m.source.empty() ? std::string("(text)") : m.source.string()) +
+                            ": experiment = " + m.experiment + " (kind = \"" + kind + "\")";
+  const auto& q = quantities_of_kind(kind);
+  if (kind == "rig") {
+    if (m.targets_section)
+      throw InputError(where + ": [targets]: a rig's targets are given in [angles] (all four) and [extra]");
+  } else {
+    if (!m.targets_section)
+      throw InputError(where + ": [angles]/[extra] are a rig's; this experiment's targets go in [targets] (" +
+                       [&] {
+                         std::string s;
+                         for (auto& n : q) s += (s.empty() ? "" : ", ") + n;
+                         return s;
+                       }() + ")");
+    for (auto& [name, t] : m.targets)
+      if (std::find(q.begin(), q.end(), name) == q.end()) {
+        std::string s;
+        for (auto& n : q) s += (s.empty() ? "" : ", ") + n;
+        throw InputError(where + ": targets." + name + ": unknown for this kind (expected " + s + ")");
+      }
+  }
+  m.kind = kind;
+}
+
+MeasuredAngles read_measured_for_calibration(const std::filesystem::path& path, const std::string& experiment) {
+  MeasuredAngles m = read_measured(path);
+  std::string e = experiment.empty() ? m.experiment_path.string() : experiment;
+  std::string kind;
+  try {
+    kind = experiment_kind(e);
+  } catch (const InputError& err) {
+    throw InputError("measured file = " + path.string() + ": " + err.what());
+  }
+  if (!experiment.empty()) {  // (parse_measured checked the file's own experiment)
+    m.kind.clear();
+    m.experiment_path = experiment;
+  }
+  check_kind(m, kind);
+  return m;
+}
+
 std::string format_measured(const MeasuredAngles& m) {
   std::ostringstream os;
   os.precision(10);
   os << "# measured angles (cargoslip calibration input)\n";
-  os << "experiment = \"" << m.experiment << "\"\n\n[angles]\n";
+  os << "experiment = \"" << m.experiment << "\"\n\n";
+  if (m.targets_section) {
+    os << "[targets]\n";
+    for (auto& [k, t] : m.targets) {
+      const bool deg = k.size() > 4 && k.compare(k.size() - 4, 4, "_deg") == 0;
+      os << k << " = { " << (deg ? "deg" : "value") << " = " << t.value << ", "
+         << (deg ? "uncertainty_deg" : "uncertainty") << " = " << t.uncertainty << " }\n";
+    }
+  }
+  if (!m.targets_section) os << "[angles]\n";
   for (const auto& a : known_quantities()) {
+    if (m.targets_section) break;
     if (!is_angle(a)) continue;
     auto it = m.targets.find(a);
     if (it != m.targets.end())
@@ -128,7 +195,7 @@ std::string format_measured(const MeasuredAngles& m) {
   }
   bool extra = false;
   for (auto& [k, t] : m.targets) {
-    if (is_angle(k)) continue;
+    if (is_angle(k) || m.targets_section) continue;
     if (!extra) os << "\n[extra]\n";
     extra = true;
     os << k << " = { value = " << t.value << ", uncertainty = " << t.uncertainty << " }\n";
@@ -143,7 +210,7 @@ std::string format_measured(const MeasuredAngles& m) {
 
 std::string experiment_relative_to(const std::string& experiment, const std::filesystem::path& measured_file) {
   namespace fs = std::filesystem;
-  if (is_synthetic_experiment(experiment) || fs::path(experiment).is_absolute()) return experiment;
+  if (is_analytic_experiment(experiment) || fs::path(experiment).is_absolute()) return experiment;
   const fs::path folder = fs::absolute(measured_file).lexically_normal().parent_path();
   return fs::absolute(experiment).lexically_normal().lexically_relative(folder).generic_string();
 }

@@ -123,14 +123,19 @@ Objective make_objective(const MeasuredAngles& m, const std::vector<std::string>
   Objective o;
   o.scatter = std::move(scatter);
   std::vector<std::string> names = targets;
+  // (a rig's quantities unless the file is known to be of another kind, the tilting box's)
+  const auto& kq = m.kind.empty() || m.kind == "rig" ? known_quantities() : quantities_of_kind(m.kind);
   if (names.empty())
-    for (auto& q : known_quantities())
+    for (auto& q : kq)
       if (m.targets.count(q)) names.push_back(q);
   for (auto& n : names) {
-    const auto& kq = known_quantities();
-    require(std::find(kq.begin(), kq.end(), n) != kq.end(), "targets", n,
-            "unknown quantity (alpha1, alpha2, beta1, beta2, middle_mass_kg, discharge_time_s, settled_left_deg, "
-            "settled_right_deg)");
+    if (kq == known_quantities())
+      require(std::find(kq.begin(), kq.end(), n) != kq.end(), "targets", n,
+              "unknown quantity (alpha1, alpha2, beta1, beta2, middle_mass_kg, discharge_time_s, settled_left_deg, "
+              "settled_right_deg)");
+    else
+      require(std::find(kq.begin(), kq.end(), n) != kq.end(), "targets", n,
+              "unknown quantity of a " + m.kind + " experiment");
     require(m.targets.count(n) > 0, "targets", n, "not given in the measured file");
     require(std::find(o.quantities.begin(), o.quantities.end(), n) == o.quantities.end(), "targets", n,
             "named twice");

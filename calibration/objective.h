@@ -46,6 +46,10 @@ PointSummary summarize(const std::vector<EvalRecord>& runs_at_point, const std::
 struct Objective {
   std::vector<std::string> quantities;  // the selected targets, in order
   std::vector<Target> targets;
+  // The experiment (a joint calibration's slot, joint.h) whose runs give each target; empty: all the
+  // first (one experiment).
+  std::vector<std::size_t> experiment;
+  std::size_t experiment_of(std::size_t k) const { return k < experiment.size() ? experiment[k] : 0; }
   Scatter scatter;
   /// sigma of target k: sqrt(sigma_meas^2 + sigma_sim^2).
   double sigma(std::size_t k) const;

@@ -1,8 +1,10 @@
 // cargoslip calibration: the HDF5 run database (see run_database.h). Layout:
-//   /            attrs format = "cargoslip-run-database", format_version = 1
-//   /runs/rNNNNNNN   attrs experiment_hash, code_version, origin, iteration, seed, status,
-//                    message, wall_seconds; subgroups params, values (double attrs) and
-//                    not_measurable (string attrs: quantity -> reason)
+//   /            attrs format = "cargoslip-run-database", format_version = 2
+//   /runs/rNNNNNNN   attrs experiment_hash, experiment, experiment_kind, code_version, origin,
+//                    iteration, seed, status, message, wall_seconds; subgroups params, values
+//                    (double attrs) and not_measurable (string attrs: quantity -> reason)
+// Version 1 (before joint calibrations) had no experiment and experiment_kind: such runs read
+// with both empty (every one of them a rig or hold run, told apart by its hash).
 #include "calibration/run_database.h"
 
 #include <cstdio>
@@ -143,7 +145,7 @@ void RunDatabase::save_file(const fs::path& path, const std::vector<EvalRecord>&
   hid_t f = checkid(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create the file");
   try {
     put_str(f, "format", "cargoslip-run-database");
-    put_num<int>(f, "format_version", H5T_NATIVE_INT, H5T_STD_I32LE, 1);
+    put_num<int>(f, "format_version", H5T_NATIVE_INT, H5T_STD_I32LE, 2);
     hid_t runs = checkid(H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /runs");
     for (std::size_t i = 0; i < recs.size(); ++i) {
       const auto& r = recs[i];
@@ -151,6 +153,8 @@ void RunDatabase::save_file(const fs::path& path, const std::vector<EvalRecord>&
       std::snprintf(name, sizeof name, "r%08zu", i);
       hid_t g = checkid(H5Gcreate2(runs, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create a run group");
       put_str(g, "experiment_hash", r.experiment_hash);
+      put_str(g, "experiment", r.experiment);
+      put_str(g, "experiment_kind", r.experiment_kind);
       put_str(g, "code_version", r.code_version);
       put_str(g, "origin", r.origin);
       put_num<int>(g, "iteration", H5T_NATIVE_INT, H5T_STD_I32LE, r.iteration);
@@ -190,6 +194,8 @@ std::vector<EvalRecord> RunDatabase::load_file(const fs::path& path) {
       hid_t g = checkid(H5Gopen2(runs, name.c_str(), H5P_DEFAULT), "open a run");
       EvalRecord r;
       r.experiment_hash = get_str(g, "experiment_hash");
+      if (H5Aexists(g, "experiment") > 0) r.experiment = get_str(g, "experiment");  // (format 1: none)
+      if (H5Aexists(g, "experiment_kind") > 0) r.experiment_kind = get_str(g, "experiment_kind");
       r.code_version = get_str(g, "code_version");
       r.origin = get_str(g, "origin");
       r.iteration = get_num<int>(g, "iteration", H5T_NATIVE_INT);

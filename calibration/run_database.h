@@ -1,7 +1,9 @@
 // cargoslip calibration: the run database (HDF5). Every evaluation is kept: parameters, seed,
-// experiment hash, code version, all values, not-measurable reasons, wall time, status. Lookup
-// by (experiment hash, parameters, seed) lets a rerun or a resumed calibration reuse what is
-// there; the grid and the searches share one file.
+// experiment hash, the experiment as named and its kind (rig, tilt_box, hold), code version, all
+// values, not-measurable reasons, wall time, status. Lookup by (experiment hash, parameters, seed)
+// lets a rerun or a resumed calibration reuse what is there; the grid and the searches share one
+// file, and runs of several experiments (a joint calibration's rig and tilting box) share it too:
+// each experiment's hash covers its own content (kind included), so a lookup never meets another's.
 // Crash safety: each append rewrites the whole file to "<db>.tmp.<pid>" and renames it over
 // the database (rename is atomic), under an flock on "<db>.lock" and after merging what other
 // processes wrote meanwhile; a killed process leaves the last complete database.
@@ -21,6 +23,8 @@ namespace cs::calib {
 struct EvalRecord {
   std::int64_t id = -1;  // position in the database
   std::string experiment_hash;
+  std::string experiment;       // as the evaluator names it (a path, "synthetic"); empty in format-1 files
+  std::string experiment_kind;  // "rig", "tilt_box", "hold"; empty in format-1 files
   std::string code_version;
   std::string origin;  // who asked for it: "grid", "calibrate:<id>"
   int iteration = 0;   // the origin's iteration/stage counter

@@ -8,9 +8,15 @@
 #include <mutex>
 #include <thread>
 
+#include "common/error.h"
 #include "common/version.h"
 
 namespace cs::calib {
+
+Runner::Runner(std::vector<Evaluator*> evs, RunDatabase& db, RunnerOptions opt)
+    : evs_(std::move(evs)), db_(db), opt_(std::move(opt)) {
+  if (evs_.empty()) throw std::logic_error("Runner: no evaluator");
+}
 
 void Runner::print_progress(const EvalRecord& rec, long earlier) {
   // One line per finished run: which, how it went, and how long the rest of the budget would take
@@ -39,15 +45,24 @@ void Runner::print_progress(const EvalRecord& rec, long earlier) {
                rec.result.message.empty() ? "" : "; ", rec.result.message.c_str(), left.c_str());
 }
 
-std::vector<std::size_t> Runner::find_cached(const std::vector<EvalRequest>& reqs, const std::string& hash,
+std::vector<std::size_t> Runner::find_cached(const std::vector<RunJob>& jobs, const std::vector<std::string>& hashes,
                                              std::vector<std::optional<RunOutcome>>& out) {
   std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < reqs.size(); ++i) {
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const EvalRequest& req = jobs[i].req;
+    const std::string& hash = hashes[jobs[i].slot];
     bool dup = false;  // the same request twice in one batch runs once
     for (std::size_t j : todo)
-      if (reqs[j].seed == reqs[i].seed && reqs[j].params == reqs[i].params) dup = true;
+      if (jobs[j].slot == jobs[i].slot && jobs[j].req.seed == req.seed && jobs[j].req.params == req.params) dup = true;
     if (dup) continue;
-    if (auto r = db_.find(hash, reqs[i].params, reqs[i].seed)) {
+    if (auto r = db_.find(hash, req.params, req.seed)) {
+      // (a hash covers its experiment's content, kind included: a run of another kind under it is
+      // a damaged database, never a result to use)
+      const std::string kind = evs_[jobs[i].slot]->kind();
+      if (!r->experiment_kind.empty() && r->experiment_kind != kind)
+        throw std::runtime_error("run database = " + db_.path().string() + ": run " + std::to_string(r->id) +
+                                 " under experiment hash " + hash + " is of kind " + r->experiment_kind +
+                                 ", not " + kind);
       out[i] = RunOutcome{*r, true};
       const std::string key = record_key(hash, r->params, r->seed);
       std::lock_guard<std::mutex> g(counted_mu_);
@@ -84,13 +99,17 @@ bool Runner::claim_budget() {
   return false;
 }
 
-RunOutcome Runner::evaluate_and_record(const EvalRequest& req, const std::string& hash, int iteration, long earlier) {
+RunOutcome Runner::evaluate_and_record(const RunJob& job, const std::string& hash, int iteration, long earlier) {
+  const EvalRequest& req = job.req;
+  Evaluator& ev = *evs_[job.slot];
   auto t0 = std::chrono::steady_clock::now();
-  EvalResult res = ev_.evaluate(req);
+  EvalResult res = ev.evaluate(req);
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (res.wall_seconds <= 0) res.wall_seconds = wall;
   EvalRecord rec;
   rec.experiment_hash = hash;
+  rec.experiment = ev.experiment_name();
+  rec.experiment_kind = ev.kind();
   rec.code_version = cs::version();
   rec.origin = opt_.origin;
   rec.iteration = iteration;
@@ -108,9 +127,19 @@ RunOutcome Runner::evaluate_and_record(const EvalRequest& req, const std::string
 }
 
 std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest>& reqs, int iteration) {
+  std::vector<RunJob> jobs;
+  jobs.reserve(reqs.size());
+  for (auto& r : reqs) jobs.push_back({0, r});
+  return run_jobs(jobs, iteration);
+}
+
+std::vector<std::optional<RunOutcome>> Runner::run_jobs(const std::vector<RunJob>& reqs, int iteration) {
   std::vector<std::optional<RunOutcome>> out(reqs.size());
-  const std::string hash = ev_.experiment_hash();
-  std::vector<std::size_t> todo = find_cached(reqs, hash, out);
+  std::vector<std::string> hashes;
+  for (auto* ev : evs_) hashes.push_back(ev->experiment_hash());
+  for (auto& j : reqs)
+    if (j.slot >= evs_.size()) throw std::logic_error("Runner: no evaluator in slot " + std::to_string(j.slot));
+  std::vector<std::size_t> todo = find_cached(reqs, hashes, out);
   if (opt_.offline && !todo.empty()) count_missing(todo);  // runs nothing: what is not there stays empty
   // Runs of an earlier process of this calibration met so far (read here, before any worker runs).
   const long earlier = spent_.load() - new_.load();
@@ -126,12 +155,12 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
       std::size_t i = todo[t];
       {
         std::lock_guard<std::mutex> g(counted_mu_);
-        const std::string key = record_key(hash, reqs[i].params, reqs[i].seed);
+        const std::string key = record_key(hashes[reqs[i].slot], reqs[i].req.params, reqs[i].req.seed);
         counted_.insert(key);
         hit_keys_.insert(key);  // made here: met again later, it is not a database hit
       }
       try {
-        out[i] = evaluate_and_record(reqs[i], hash, iteration, earlier);
+        out[i] = evaluate_and_record(reqs[i], hashes[reqs[i].slot], iteration, earlier);
       } catch (...) {
         std::lock_guard<std::mutex> g(err_mu);
         if (!err) err = std::current_exception();
@@ -152,7 +181,7 @@ std::vector<std::optional<RunOutcome>> Runner::run(const std::vector<EvalRequest
   // fill in duplicates within the batch
   for (std::size_t i = 0; i < reqs.size(); ++i)
     if (!out[i])
-      if (auto r = db_.find(hash, reqs[i].params, reqs[i].seed)) out[i] = RunOutcome{*r, true};
+      if (auto r = db_.find(hashes[reqs[i].slot], reqs[i].req.params, reqs[i].req.seed)) out[i] = RunOutcome{*r, true};
   return out;
 }
 

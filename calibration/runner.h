@@ -3,6 +3,8 @@
 // ones run K at a time on a std::thread pool, each recorded (durably) as soon as it finishes.
 // The budget counts DEM evaluations of this calibration: the new ones, and those an earlier,
 // stopped process of it made (met again in the database); other database hits are free.
+// A joint calibration's runner has one evaluator per experiment (a slot each): a job names its
+// slot, each run is kept under its own experiment's hash, and one budget covers them all.
 #pragma once
 #include <atomic>
 #include <mutex>
@@ -32,13 +34,23 @@ struct RunOutcome {
   bool cached = false;
 };
 
+/// One evaluation of a joint runner: the request on the evaluator of slot `slot`.
+struct RunJob {
+  std::size_t slot = 0;
+  EvalRequest req;
+};
+
 class Runner {
  public:
-  Runner(Evaluator& ev, RunDatabase& db, RunnerOptions opt) : ev_(ev), db_(db), opt_(std::move(opt)) {}
-  /// Evaluates the requests (results in request order); an entry is empty when the budget ran
-  /// out before it could start. An exception from the evaluator propagates (after the other
-  /// running evaluations have finished and been recorded).
+  Runner(Evaluator& ev, RunDatabase& db, RunnerOptions opt) : evs_{&ev}, db_(db), opt_(std::move(opt)) {}
+  /// One evaluator per experiment (slot i: evs[i]; at least one).
+  Runner(std::vector<Evaluator*> evs, RunDatabase& db, RunnerOptions opt);
+  /// Evaluates the requests on the first slot's evaluator (results in request order); an entry is
+  /// empty when the budget ran out before it could start. An exception from the evaluator
+  /// propagates (after the other running evaluations have finished and been recorded).
   std::vector<std::optional<RunOutcome>> run(const std::vector<EvalRequest>& reqs, int iteration = 0);
+  /// The same for jobs on any slot (K at a time over all of them).
+  std::vector<std::optional<RunOutcome>> run_jobs(const std::vector<RunJob>& jobs, int iteration = 0);
   long new_evaluations() const { return new_.load(); }  // runs made by this process
   /// Distinct runs found in the database that this process did not make (each counted once,
   /// however often it is met again).
@@ -52,12 +64,13 @@ class Runner {
   /// Offline: the requests that were not in the database (each counted once per request).
   long missing() const { return missing_.load(); }
   void set_budget(long b) { opt_.budget = b; }
-  Evaluator& evaluator() { return ev_; }
+  Evaluator& evaluator(std::size_t slot = 0) { return *evs_.at(slot); }
+  std::size_t slots() const { return evs_.size(); }
   RunDatabase& database() { return db_; }
   const RunnerOptions& options() const { return opt_; }
 
  private:
-  Evaluator& ev_;
+  std::vector<Evaluator*> evs_;
   RunDatabase& db_;
   RunnerOptions opt_;
   std::atomic<long> new_{0}, hits_{0}, spent_{0}, missing_{0};
@@ -68,14 +81,14 @@ class Runner {
   std::mutex counted_mu_;
   // The requests found in the database (into out, hits counted) and the indices of those to run
   // (a request repeated in the batch once).
-  std::vector<std::size_t> find_cached(const std::vector<EvalRequest>& reqs, const std::string& hash,
+  std::vector<std::size_t> find_cached(const std::vector<RunJob>& jobs, const std::vector<std::string>& hashes,
                                        std::vector<std::optional<RunOutcome>>& out);
   // Offline: the requests to run are counted as missing (as far as the budget would have run them).
   void count_missing(std::vector<std::size_t>& todo);
   // One unit of budget for a new run (false: the budget is spent).
   bool claim_budget();
   // Run one request and record it (the database's copy of the record when it has one).
-  RunOutcome evaluate_and_record(const EvalRequest& req, const std::string& hash, int iteration, long earlier);
+  RunOutcome evaluate_and_record(const RunJob& job, const std::string& hash, int iteration, long earlier);
   // Progress lines (verbose): finished runs and their wall time, under print_mu_.
   void print_progress(const EvalRecord& rec, long earlier);
   std::mutex print_mu_;

@@ -54,9 +54,101 @@ std::string calibration_origin(const CalibrationOptions& o, const Box& box, cons
 
 Calibrator::Calibrator(const MeasuredAngles& m_, Evaluator& ev_, RunDatabase& db_, const CalibrationOptions& o_,
                        Box b, Objective ob, std::string orig)
-    : m(m_), ev(ev_), db(db_), o(o_), box(std::move(b)), obj(std::move(ob)),
+    : m(m_), ev(ev_), evs{&ev_}, labels{""}, db(db_), o(o_), box(std::move(b)), obj(std::move(ob)),
       runner(ev_, db_, RunnerOptions{o_.jobs, o_.threads, o_.budget, orig, o_.verbose, o_.from_database}),
       origin(orig) {}
+
+Calibrator::Calibrator(const MeasuredAngles& m_, std::vector<Evaluator*> evs_, std::vector<std::string> labels_,
+                       RunDatabase& db_, const CalibrationOptions& o_, Box b, Objective ob, std::string orig)
+    : m(m_), ev(*evs_.at(0)), evs(evs_), labels(std::move(labels_)), db(db_), o(o_), box(std::move(b)),
+      obj(std::move(ob)),
+      runner(evs_, db_, RunnerOptions{o_.jobs, o_.threads, o_.budget, orig, o_.verbose, o_.from_database}),
+      origin(orig) {
+  if (labels.size() != evs.size()) throw std::logic_error("Calibrator: one label per evaluator");
+}
+
+EvalRecord Calibrator::labelled(const EvalRecord& r, std::size_t slot) const {
+  if (slot >= labels.size() || labels[slot].empty()) return r;
+  EvalRecord out = r;
+  out.result.values.clear();
+  out.result.not_measurable.clear();
+  for (auto& [k, v] : r.result.values) out.result.values[labels[slot] + "/" + k] = v;
+  for (auto& [k, v] : r.result.not_measurable) out.result.not_measurable[labels[slot] + "/" + k] = v;
+  return out;
+}
+
+std::size_t Calibrator::slot_of(const EvalRecord& r) const {
+  for (std::size_t s = 0; s < evs.size(); ++s)
+    if (evs[s]->experiment_hash() == r.experiment_hash) return s;
+  return static_cast<std::size_t>(-1);
+}
+
+std::vector<EvalRecord> Calibrator::all_records() const {
+  if (evs.size() == 1) return db.records(ev.experiment_hash());
+  std::vector<EvalRecord> out;
+  for (std::size_t s = 0; s < evs.size(); ++s)
+    for (auto& r : db.records(evs[s]->experiment_hash())) out.push_back(labelled(r, s));
+  return out;
+}
+
+std::vector<std::size_t> Calibrator::active_slots() const {
+  std::vector<std::size_t> s;
+  for (std::size_t k = 0; k < obj.quantities.size(); ++k)
+    if (std::find(s.begin(), s.end(), obj.experiment_of(k)) == s.end()) s.push_back(obj.experiment_of(k));
+  std::sort(s.begin(), s.end());
+  if (s.empty()) s.push_back(0);
+  return s;
+}
+
+PointSummary Calibrator::summarize_point(const std::vector<EvalRecord>& runs) const {
+  if (evs.size() == 1) return summarize(runs, obj.quantities);
+  PointSummary p;
+  bool first = true;
+  for (std::size_t s : active_slots()) {
+    std::vector<std::string> qs;
+    for (std::size_t k = 0; k < obj.quantities.size(); ++k)
+      if (obj.experiment_of(k) == s) qs.push_back(obj.quantities[k]);
+    std::vector<EvalRecord> mine;
+    for (auto& r : runs)
+      if (slot_of(r) == s) mine.push_back(r);
+    PointSummary ps = summarize(mine, qs);
+    if (first) {
+      p.params = ps.params;
+      p.runs = ps.runs;
+      p.seeds = ps.seeds;
+      first = false;
+    } else {
+      p.runs = std::min(p.runs, ps.runs);
+    }
+    if (ps.failed && !p.failed) {
+      p.failed = true;
+      p.reason = (labels[s].empty() ? "" : labels[s] + ": ") + ps.reason;
+    }
+    for (auto& [q, v] : ps.mean) p.mean[q] = v;
+  }
+  return p;
+}
+
+double Calibrator::run_chi2(const EvalRecord& run) const {
+  if (evs.size() == 1) return obj.chi2(summarize({run}, obj.quantities));
+  const std::size_t s = slot_of(run);
+  std::vector<std::string> qs;
+  for (std::size_t k = 0; k < obj.quantities.size(); ++k)
+    if (obj.experiment_of(k) == s) qs.push_back(obj.quantities[k]);
+  const PointSummary p = summarize({run}, qs);
+  if (p.failed) return std::numeric_limits<double>::infinity();
+  double c = 0;
+  for (std::size_t k = 0; k < obj.quantities.size(); ++k) {
+    if (obj.experiment_of(k) != s) continue;
+    auto it = p.mean.find(obj.quantities[k]);
+    if (it == p.mean.end()) return std::numeric_limits<double>::infinity();
+    double sg = obj.sigma(k);
+    if (sg <= 0) sg = 1e-9;
+    const double r = (it->second - obj.targets[k].value) / sg;
+    c += r * r;
+  }
+  return c;
+}
 
 std::vector<double> Calibrator::x_of(const std::map<std::string, double>& p) const {
   std::vector<double> x;
@@ -80,22 +172,23 @@ bool Calibrator::compatible(const EvalRecord& r) const {
 void Calibrator::note(const RunOutcome& ro) {
   std::string k = record_key(ro.record.experiment_hash, ro.record.params, ro.record.seed);
   if (!used_keys.insert(k).second) return;
-  PointSummary s = summarize({ro.record}, obj.quantities);
-  double c = obj.chi2(s);
+  double c = run_chi2(labelled(ro.record, slot_of(ro.record)));
   used.push_back({ro, c});
 }
 
 std::vector<std::optional<PointSummary>> Calibrator::run_points(const std::vector<std::vector<double>>& xs,
                                                                 const std::vector<std::vector<std::uint64_t>>& seeds,
                                                                 int iteration) {
-  std::vector<EvalRequest> reqs;
+  std::vector<RunJob> reqs;
   std::vector<std::size_t> owner;
+  const std::vector<std::size_t> slots = active_slots();
   for (std::size_t i = 0; i < xs.size(); ++i)
-    for (auto s : seeds[i]) {
-      reqs.push_back({make_params(box, xs[i], o.fixed), s});
-      owner.push_back(i);
-    }
-  auto out = runner.run(reqs, iteration);
+    for (auto s : seeds[i])
+      for (std::size_t slot : slots) {
+        reqs.push_back({slot, {make_params(box, xs[i], o.fixed), s}});
+        owner.push_back(i);
+      }
+  auto out = runner.run_jobs(reqs, iteration);
   std::vector<std::vector<EvalRecord>> per(xs.size());
   std::vector<bool> complete(xs.size(), true);
   for (std::size_t r = 0; r < out.size(); ++r) {
@@ -104,12 +197,12 @@ std::vector<std::optional<PointSummary>> Calibrator::run_points(const std::vecto
       continue;
     }
     note(*out[r]);
-    per[owner[r]].push_back(out[r]->record);
+    per[owner[r]].push_back(labelled(out[r]->record, reqs[r].slot));
   }
   std::vector<std::optional<PointSummary>> res(xs.size());
   for (std::size_t i = 0; i < xs.size(); ++i) {
     if (!complete[i]) continue;
-    PointSummary s = summarize(per[i], obj.quantities);
+    PointSummary s = summarize_point(per[i]);
     double c = obj.chi2(s);
     if (c < best_chi2) {
       best_chi2 = c;
@@ -122,7 +215,7 @@ std::vector<std::optional<PointSummary>> Calibrator::run_points(const std::vecto
 
 std::vector<EvalRecord> Calibrator::usable_records(int iteration) const {
   std::vector<EvalRecord> out;
-  for (auto& r : db.records(ev.experiment_hash()))
+  for (auto& r : all_records())
     if (compatible(r) && (r.origin != origin || r.iteration < iteration)) out.push_back(r);
   sort_canonically(out);
   return out;
@@ -277,7 +370,7 @@ std::vector<std::vector<double>> Calibrator::initial_design() const {
 void Calibrator::ensure_scatter(const std::vector<double>& x0, int iteration) {
   // decided on the other origins' runs only, so that a resumed calibration decides the same
   std::vector<EvalRecord> others;
-  for (auto& r : db.records(ev.experiment_hash()))
+  for (auto& r : all_records())
     if (compatible(r) && r.origin != origin) others.push_back(r);
   obj.scatter = pooled_scatter(others, obj.quantities);
   if (scatter_known() || o.scatter_seeds < 2) {
@@ -300,18 +393,20 @@ Verification Calibrator::verify(const std::vector<double>& x_recovered, int coun
   for (std::size_t j = 0; j < x.size(); ++j) x[j] = snap(x[j], box.lo[j], box.hi[j]);
   v.params = make_params(box, x, o.fixed);
   std::set<std::uint64_t> taken;
-  for (auto& r : db.records(ev.experiment_hash()))
+  for (auto& r : all_records())
     if (r.params == v.params && !(r.origin == origin && r.iteration == kVerifyIteration)) taken.insert(r.seed);
   for (std::uint64_t s = o.seed; static_cast<int>(v.seeds.size()) < count; ++s)
     if (!taken.count(s)) v.seeds.push_back(s);
-  std::vector<EvalRequest> reqs;
-  for (auto s : v.seeds) reqs.push_back({v.params, s});
-  auto out = runner.run(reqs, kVerifyIteration);
+  std::vector<RunJob> reqs;
+  for (auto s : v.seeds)
+    for (std::size_t slot : active_slots()) reqs.push_back({slot, {v.params, s}});
+  auto out = runner.run_jobs(reqs, kVerifyIteration);
   std::vector<EvalRecord> recs;
-  for (auto& ro : out) {
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto& ro = out[i];
     if (!ro) continue;  // (the budget holds them: cannot happen)
     note(*ro);
-    if (ro->record.result.status == EvalResult::Status::ok) recs.push_back(ro->record);
+    if (ro->record.result.status == EvalResult::Status::ok) recs.push_back(labelled(ro->record, reqs[i].slot));
     else v.failed++;
   }
   const Scatter own = pooled_scatter(recs, obj.quantities);  // the verification runs' own sd (one point)

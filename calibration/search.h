@@ -7,6 +7,10 @@
 //   - run_nlopt: a global NLopt stage then a local derivative-free one on the replicate-mean
 //     objective, then the surrogate fitted to the same runs;
 //   - verify: DEM runs at the recovered set with seeds the search did not use there.
+// A joint calibration (joint.h) has one evaluator per experiment: every point runs on each
+// experiment that gives a target (the same seeds), each run kept under its own experiment, and
+// inside the Calibrator a run's quantities carry their experiment's label ("rig/alpha1"), so that
+// the fit, the replicate scatter and the chi2 see one list of targets.
 #pragma once
 #include <cmath>
 #include <limits>
@@ -87,7 +91,9 @@ std::string calibration_origin(const CalibrationOptions& o, const Box& box, cons
 
 struct Calibrator {
   const MeasuredAngles& m;
-  Evaluator& ev;
+  Evaluator& ev;                  // the first experiment's
+  std::vector<Evaluator*> evs;    // one per experiment (slot); evs[0] == &ev
+  std::vector<std::string> labels;  // per slot: the prefix of its quantities' names ("" with one experiment)
   RunDatabase& db;
   const CalibrationOptions& o;
   Box box;
@@ -102,6 +108,17 @@ struct Calibrator {
 
   Calibrator(const MeasuredAngles& m_, Evaluator& ev_, RunDatabase& db_, const CalibrationOptions& o_, Box b,
              Objective ob, std::string orig);
+  /// A joint calibration: evaluators and labels per experiment (obj.experiment indexes them).
+  Calibrator(const MeasuredAngles& m_, std::vector<Evaluator*> evs_, std::vector<std::string> labels_,
+             RunDatabase& db_, const CalibrationOptions& o_, Box b, Objective ob, std::string orig);
+
+  /// Every run of every experiment in the database, its quantities named as the objective names
+  /// them (labelled in a joint calibration), in database order experiment by experiment.
+  std::vector<EvalRecord> all_records() const;
+  /// A database record as the Calibrator sees it (its quantities labelled by its experiment's slot).
+  EvalRecord labelled(const EvalRecord& r, std::size_t slot) const;
+  /// The slot whose experiment a record belongs to (by its hash); npos if none.
+  std::size_t slot_of(const EvalRecord& r) const;
 
   // Surrogate fit around `center` (bandwidth h in unit coordinates; <= 0: global), solve, region.
   struct Analysis {
@@ -132,6 +149,12 @@ struct Calibrator {
   // Does a database record belong to this calibration's parameter space?
   bool compatible(const EvalRecord& r) const;
   void note(const RunOutcome& ro);
+  // The slots that give a target (the experiments a point runs on).
+  std::vector<std::size_t> active_slots() const;
+  // The runs at one point (labelled), averaged experiment by experiment over its targets.
+  PointSummary summarize_point(const std::vector<EvalRecord>& labelled_runs) const;
+  // One run's chi2 against the targets of its own experiment (inf: failed).
+  double run_chi2(const EvalRecord& labelled_run) const;
   // Runs the points (each with its seeds) and returns, per point, the summary (nullopt where the
   // budget ran out).
   std::vector<std::optional<PointSummary>> run_points(const std::vector<std::vector<double>>& xs,

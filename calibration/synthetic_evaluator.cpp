@@ -87,6 +87,20 @@ std::map<std::string, double> SyntheticRigEvaluator::mean(const std::map<std::st
   return v;
 }
 
+namespace {
+// The noise's seed: the request's seed and point (a different run is a different packing), salted.
+std::uint64_t noise_seed(const EvalRequest& req, std::uint64_t salt) {
+  std::uint64_t h = 1469598103934665603ull ^ req.seed ^ salt;
+  for (auto& [k, x] : req.params) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    for (char c : k) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+    h = (h ^ bits) * 1099511628211ull;
+  }
+  return h;
+}
+}  // namespace
+
 EvalResult SyntheticRigEvaluator::evaluate(const EvalRequest& req) {
   calls_++;
   auto t0 = std::chrono::steady_clock::now();
@@ -104,14 +118,7 @@ EvalResult SyntheticRigEvaluator::evaluate(const EvalRequest& req) {
   }
   if (cfg_.delay_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(cfg_.delay_ms));
   // Noise depends on the seed and the point (a different run is a different packing).
-  std::uint64_t h = 1469598103934665603ull ^ req.seed;
-  for (auto& [k, x] : req.params) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &x, sizeof bits);
-    for (char c : k) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-    h = (h ^ bits) * 1099511628211ull;
-  }
-  std::mt19937_64 rng(h);
+  std::mt19937_64 rng(noise_seed(req, 0));
   std::normal_distribution<double> n01(0.0, 1.0);
   auto m = mean(req.params);
   for (auto& [k, x] : m) {
@@ -127,6 +134,77 @@ EvalResult SyntheticRigEvaluator::evaluate(const EvalRequest& req) {
       r.not_measurable[k] = "middle chamber emptied: no material left to fit a shear angle";
     }
   }
+  r.status = EvalResult::Status::ok;
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+// ---------------------------------------------------------------- the tilting box's stand-in
+SyntheticTiltConfig SyntheticTiltConfig::parse(const std::string& spec) {
+  SyntheticTiltConfig c;
+  std::stringstream ss(spec);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (item.empty()) continue;
+    auto eq = item.find('=');
+    require(eq != std::string::npos, "synthetic-tilt option", item, "expected key=value");
+    std::string k = item.substr(0, eq), v = item.substr(eq + 1);
+    double x = 0;
+    try {
+      x = std::stod(v);
+    } catch (...) {
+      throw InputError("synthetic-tilt option " + k + " = " + v + ": not a number");
+    }
+    if (k == "noise") c.noise_deg = x;
+    else if (k == "delay_ms") c.delay_ms = x;
+    else throw InputError("synthetic-tilt option = " + k + ": unknown (noise, delay_ms)");
+    require(x >= 0, "synthetic-tilt option " + k, v, "must be >= 0");
+  }
+  return c;
+}
+
+std::string SyntheticTiltConfig::canonical() const {
+  std::ostringstream os;
+  os.precision(17);
+  os << "synthetic-tilt-v1 noise=" << noise_deg;
+  return os.str();
+}
+
+std::string SyntheticTiltEvaluator::experiment_hash() const { return content_hash(cfg_.canonical()); }
+
+std::map<std::string, double> SyntheticTiltEvaluator::base_material() const {
+  return SyntheticRigEvaluator().base_material();
+}
+
+std::map<std::string, double> SyntheticTiltEvaluator::mean(const std::map<std::string, double>& p) const {
+  const auto base = base_material();
+  auto get = [&](const char* n) {
+    auto it = p.find(n);
+    return it == p.end() ? base.at(n) : it->second;
+  };
+  const double ms = get("mu_s"), mr = get("mu_r"), wf = get("wall_friction");
+  return {{"slide_deg", 22 + 30 * g(ms, 0.4) + 3 * g(mr, 0.5) + 2 * (wf - 0.3)}};
+}
+
+EvalResult SyntheticTiltEvaluator::evaluate(const EvalRequest& req) {
+  calls_++;
+  auto t0 = std::chrono::steady_clock::now();
+  EvalResult r;
+  std::vector<std::string> allowed = parameter_names();
+  for (auto& [k, x] : req.params) {
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      r.message = "unknown parameter " + k;
+      return r;
+    }
+    if (!(x >= 0)) {
+      r.message = "parameter " + k + " negative";
+      return r;
+    }
+  }
+  if (cfg_.delay_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(cfg_.delay_ms));
+  std::mt19937_64 rng(noise_seed(req, 0x7469'6c74'2d62'6f78ull));  // "tilt-box": its own stream
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (auto& [k, x] : mean(req.params)) r.values[k] = x + cfg_.noise_deg * n01(rng);
   r.status = EvalResult::Status::ok;
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

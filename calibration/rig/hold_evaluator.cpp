@@ -100,7 +100,7 @@ EvalResult eval_result_from_hold(const experiment::HoldOutcome& out) {
 
 HoldEvaluator::HoldEvaluator(const std::string& hold_path, const std::string& material_path, engines::Engine engine,
                              int threads)
-    : engine_(std::move(engine)), threads_(threads) {
+    : engine_(std::move(engine)), threads_(threads), path_(hold_path) {
   std::string text;
   hold_ = read_hold(hold_path, &text);
   material_ = apply_calibration_material(hold_, material_path);

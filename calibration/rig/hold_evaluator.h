@@ -41,11 +41,14 @@ class HoldEvaluator final : public Evaluator {
   void set_progress(double every_s) override;
   /// Where the material came from and what follows the requests, for prediction.json.
   const nlohmann::json& material() const { return material_; }
+  std::string kind() const override { return "hold"; }
+  std::string experiment_name() const override { return path_; }
 
  private:
   experiment::HoldExperiment hold_;
   engines::Engine engine_;
   int threads_;
+  std::string path_;
   std::string hash_;
   nlohmann::json material_;
   RunCheckpoints checkpoints_;  // dir empty: none

@@ -18,7 +18,7 @@ class LiggghtsRigEvaluator : public Evaluator {
         // Our engine's hash marked with the engine: the two engines' runs of one experiment never
         // mix in a run database (nor, as for ours, runs measured with different fits).
         hash_(rig_experiment_hash(read_file(path, "experiment file"), path, "\n#engine=liggghts")),
-        np_(np) {
+        np_(np), path_(path) {
     (void)liggghts::find_tools();  // say now, not at the first run, when a tool is missing
   }
   EvalResult evaluate(const EvalRequest& req) override {
@@ -40,11 +40,13 @@ class LiggghtsRigEvaluator : public Evaluator {
   std::string experiment_hash() const override { return hash_; }
   std::vector<std::string> parameter_names() const override { return {"mu_s", "mu_r", "restitution", "wall_friction"}; }
   std::map<std::string, double> base_material() const override { return base_material_of(experiment_); }
+  std::string experiment_name() const override { return path_; }
 
  private:
   experiment::Experiment experiment_;
   std::string hash_;
   int np_;
+  std::string path_;
 };
 
 }  // namespace

@@ -21,7 +21,7 @@ namespace {
 
 class RigEvaluator final : public Evaluator {
  public:
-  RigEvaluator(const std::string& path, int threads) : threads_(threads) {
+  RigEvaluator(const std::string& path, int threads) : threads_(threads), path_(path) {
     const std::string text = read_file(path, "experiment");
     experiment_ = experiment::parse_experiment(text, path);
     require(experiment_.kind == "rig", "experiment " + path + " kind", experiment_.kind,
@@ -57,11 +57,13 @@ class RigEvaluator final : public Evaluator {
     return {"mu_s", "mu_r", "restitution", "wall_friction"};
   }
   std::map<std::string, double> base_material() const override { return base_material_of(experiment_); }
+  std::string experiment_name() const override { return path_; }
 
  private:
   experiment::Experiment experiment_;
   std::string hash_;
   int threads_;
+  std::string path_;
   RunCheckpoints checkpoints_;  // dir empty: none
   double progress_every_ = 0;   // 0: quiet
 };

@@ -1,8 +1,13 @@
-// cargoslip calibrate MEASURED: fit the free DEM parameters (default mu_s, mu_r) to measured
-// angles (surrogate/Ceres or NLopt), with a 95% region, identifiability and a material file.
+// cargoslip calibrate MEASURED [MEASURED ...]: fit the free DEM parameters (default mu_s, mu_r) to
+// measured angles (surrogate/Ceres or NLopt), with a 95% region, identifiability and a material
+// file. Several measured files, each naming its experiment (a rig, a tilting box), make one joint
+// calibration: every point runs on each experiment, one chi2 over all their targets (joint.h).
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <vector>
 
 #include "calibration/calibrate.h"
 #include "calibration/distributed.h"
@@ -15,7 +20,8 @@
 namespace {
 
 struct CalibrateArgs {
-  std::string measured, experiment, method = "surrogate", global = "directl", local = "bobyqa";
+  std::vector<std::string> measured;
+  std::string experiment, method = "surrogate", global = "directl", local = "bobyqa";
   std::string free = "mu_s,mu_r", bounds, fixed, targets, db = "runs.h5", out = "calibration-out";
   long budget = 40;
   int replicates = 0, jobs = 1, threads = 1, np = 1, verify = 2;
@@ -103,26 +109,50 @@ void print_summary(const cs::calib::CalibrationResult& r, const cs::calib::Measu
                    q.run_sd, q.replicate_scatter, q.replicate_scatter_dof, q.surrogate_residual_sd,
                    q.surrogate_residual_dof);
   }
+  std::fprintf(stderr, "  chi2 %.4g at the recovered set, by target:", r.json["chi2_surrogate"].get<double>());
+  for (auto& cc : r.json["chi2_contributions"]) {
+    const std::string e = cc["experiment"].get<std::string>();
+    std::fprintf(stderr, " %s%s%s %.3g", r.experiments.empty() ? "" : std::filesystem::path(e).filename().c_str(),
+                 r.experiments.empty() ? "" : ":", cc["target"].get<std::string>().c_str(),
+                 cc["contribution"].is_number() ? cc["contribution"].get<double>() : NAN);
+  }
+  std::fprintf(stderr, "\n");
   for (auto& w : r.region.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::fprintf(stderr, "outputs in %s\n", out.c_str());
 }
 
 void run(const CalibrateArgs& o) {
   using namespace cs::calib;
-  MeasuredAngles m = read_measured(o.measured);
+  if (o.measured.size() > 1)
+    cs::require(o.experiment.empty(), "--experiment", o.experiment,
+                "replaces the experiment of one measured file; with several, each file names its own");
+  std::vector<MeasuredAngles> files;
+  for (auto& f : o.measured) files.push_back(read_measured_for_calibration(f, o.experiment));
+  const JointMeasured j = join_measured(std::move(files));
+  const MeasuredAngles& m = j.merged;
   CalibrationOptions c = calibration_options(o, m);
   if (o.from_database) cs::require(std::filesystem::exists(o.db), "--db", o.db, "no such run database");
-  auto ev = make_engine_evaluator(cs::engines::engine(o.engine, {.np = o.np}), c.experiment, o.threads);
-  o.rig.apply(*ev, o.db);
+  const MpiEnv env = MpiEnv::detect();
+  if (j.joint())
+    cs::require(!env.distributed(), "mpirun -np", env.size,
+                "a joint calibration (several experiments) runs in one process: drop mpirun, use --jobs");
+  const auto engine = cs::engines::engine(o.engine, {.np = o.np});
+  std::vector<std::unique_ptr<Evaluator>> evs;
+  for (auto& x : j.experiments) {
+    evs.push_back(make_engine_evaluator(engine, j.joint() ? x.experiment : c.experiment, o.threads));
+    o.rig.apply(*evs.back(), o.db);
+  }
   RunDatabase db(o.db);
   // Under `mpirun -np K`: rank 0 runs the search, ranks 1..K-1 run its evaluations.
-  Distributed dist(*ev, db, MpiEnv::detect(), DistributedOptions{"calibrate", 60, 0.05, 120, !o.json});
+  Distributed dist(*evs.front(), db, env, DistributedOptions{"calibrate", 60, 0.05, 120, !o.json});
   if (dist.is_worker()) {
     dist.work();
     return;
   }
   c.jobs = dist.jobs(c.jobs);
-  CalibrationResult r = calibrate(m, dist.evaluator(), db, c);
+  std::vector<Evaluator*> slots = {&dist.evaluator()};
+  for (std::size_t e = 1; e < evs.size(); ++e) slots.push_back(evs[e].get());
+  CalibrationResult r = calibrate(j, slots, db, c);
   dist.finish();
   cs::RunFolder folder(o.out);
   write_calibration_outputs(r, m, c, folder.dir());
@@ -137,10 +167,19 @@ void run(const CalibrateArgs& o) {
 }  // namespace
 
 CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
-  auto* sub = app.add_subcommand("calibrate", "Calibrate DEM parameters against a measured-angles file");
+  auto* sub = app.add_subcommand(
+      "calibrate",
+      "Calibrate DEM parameters against measured files: one, or several at once (a joint calibration: each file "
+      "names its experiment, a rig's angles or a tilting box's slide angle; every point runs on each experiment "
+      "and one chi2 sums all their targets; calibration.json's chi2_contributions gives each target's share)");
   auto o = std::make_shared<CalibrateArgs>();
-  sub->add_option("MEASURED", o->measured, "measured-angles TOML file")->required();
-  sub->add_option("--experiment", o->experiment, "experiment file (default: the measured file's), or 'synthetic'");
+  sub->add_option("MEASURED", o->measured,
+                  "measured TOML files, each naming its experiment (a rig: [angles]/[extra]; a tilting box, "
+                  "kind = \"tilt_box\" or \"synthetic-tilt\": [targets] slide_deg); the same target of the same "
+                  "experiment in two files is an error")
+      ->required();
+  sub->add_option("--experiment", o->experiment,
+                  "experiment file (default: the measured file's), or 'synthetic'; with one measured file only");
   sub->add_option("--budget", o->budget,
                   "DEM evaluations this calibration may make, those of a stopped earlier attempt at it included "
                   "(runs of other calibrations or the grid found in the database are free)");
@@ -154,7 +193,9 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
   sub->add_option("--free", o->free, "free parameters: mu_s,mu_r[,restitution,wall_friction]");
   sub->add_option("--bounds", o->bounds, "bounds, e.g. mu_s=0.05:1.2,mu_r=0.05:1.2");
   sub->add_option("--fix", o->fixed, "fixed parameter values, e.g. restitution=0.3");
-  sub->add_option("--targets", o->targets, "targets (default: all in the measured file)");
+  sub->add_option("--targets", o->targets,
+                  "targets (default: all in the measured files); with several experiments a name is a target's "
+                  "plain name (alpha1: of every experiment that gives it) or label/name (rig/alpha1, tilt-box/slide_deg)");
   sub->add_option("--replicates", o->replicates, "seeds per search point (0: one, scatter pooled from the DB)");
   sub->add_option("--seed", o->seed, "first seed of the search");
   sub->add_option("--db", o->db, "run database (HDF5), shared with the grid");

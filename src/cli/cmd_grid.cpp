@@ -44,16 +44,21 @@ void write_measured_point(const GridArgs& o, cs::calib::Evaluator& ev, cs::calib
   auto out = runner.run({req});
   const auto& res = out[0]->record.result;
   cs::require(res.status == EvalResult::Status::ok, "point", o.point, "the run failed: " + res.message);
-  // A measured file needs all four angles (read_measured refuses one without): write none rather
-  // than one that cannot be read.
-  for (const auto& a : known_quantities()) {
-    if (!is_angle(a)) continue;
+  // A rig's measured file needs all four angles (read_measured refuses one without): write none
+  // rather than one that cannot be read. Another kind's (the tilting box's) gives its [targets].
+  const bool rig = ev.kind() == "rig";
+  for (const auto& q : quantities_of_kind(ev.kind())) {
+    if (rig && !is_angle(q)) continue;
+    const std::string& a = q;
     auto why = res.not_measurable.find(a);
     cs::require(res.values.count(a) > 0, "point", o.point,
-                "--write-measured needs all four angles, and this run's " + a + " is not measurable (" +
+                std::string("--write-measured needs ") + (rig ? "all four angles" : "every target of the experiment") +
+                    ", and this run's " + a + " is not measurable (" +
                     (why == res.not_measurable.end() ? "not reported" : why->second) + "): no file written");
   }
   MeasuredAngles m;
+  m.targets_section = !rig;
+  m.kind = ev.kind();
   // A measured file names its experiment relative to its own folder (read_measured's rule).
   m.experiment = experiment_relative_to(o.experiment, o.write_measured);
   for (auto& [q, v] : res.values) {

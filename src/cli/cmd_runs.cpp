@@ -48,6 +48,8 @@ CS_REGISTER_COMMAND(75, ([](CLI::App& app) {
                               {"origin", r.origin},
                               {"iteration", r.iteration},
                               {"experiment_hash", r.experiment_hash},
+                              {"experiment", r.experiment},            // (empty in format-1 databases)
+                              {"experiment_kind", r.experiment_kind},
                               {"code_version", r.code_version},
                               {"params", r.params},
                               {"seed", r.seed}};
