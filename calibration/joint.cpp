@@ -11,7 +11,7 @@ namespace cs::calib {
 namespace fs = std::filesystem;
 
 std::string experiment_identity(const std::string& experiment) {
-  if (is_analytic_experiment(experiment)) return experiment;
+  if (is_analytic_experiment(experiment) || experiment.empty()) return experiment;
   std::error_code ec;
   fs::path p = fs::weakly_canonical(fs::absolute(experiment), ec);
   if (ec) p = fs::absolute(experiment).lexically_normal();

@@ -74,8 +74,18 @@ MeasuredAngles parse_measured(const std::string& text, const std::filesystem::pa
                        ": [targets] beside [angles]/[extra]: a measured file gives a rig's angles in [angles] and "
                        "[extra], another experiment's results in [targets], not both");
     m.targets_section = true;
+    // An analytic experiment's kind is known here: a name it does not report is refused first.
+    // (a rig's are refused as a whole below: its targets go in [angles]/[extra])
+    const std::vector<std::string>* known =
+        is_synthetic_tilt_experiment(m.experiment) ? &quantities_of_kind(experiment_kind(m.experiment)) : nullptr;
     for (auto& [k, v] : *t) {
       std::string key(k.str());
+      if (known && std::find(known->begin(), known->end(), key) == known->end()) {
+        std::string s;
+        for (auto& n : *known) s += (s.empty() ? "" : ", ") + n;
+        throw InputError("measured file = " + where + ": experiment = " + m.experiment + ": targets." + key +
+                         ": unknown for this kind (expected " + s + ")");
+      }
       const bool deg = key.size() > 4 && key.compare(key.size() - 4, 4, "_deg") == 0;
       m.targets[key] = read_target(v, "targets." + key, deg ? "deg" : "value", deg ? "uncertainty_deg" : "uncertainty");
     }

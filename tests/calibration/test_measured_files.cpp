@@ -19,7 +19,7 @@ TEST(MeasuredFiles, EachNamesAnExperimentThatExists) {
     if (e.path().extension() != ".toml") continue;
     ++files;
     const MeasuredAngles m = read_measured(e.path());
-    if (is_synthetic_experiment(m.experiment)) continue;
+    if (is_analytic_experiment(m.experiment)) continue;
     EXPECT_TRUE(std::filesystem::is_regular_file(m.experiment_path))
         << e.path() << ": experiment = " << m.experiment << " resolves to " << m.experiment_path;
   }
