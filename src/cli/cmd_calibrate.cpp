@@ -110,12 +110,10 @@ void print_summary(const cs::calib::CalibrationResult& r, const cs::calib::Measu
                    q.surrogate_residual_dof);
   }
   std::fprintf(stderr, "  chi2 %.4g at the recovered set, by target:", r.json["chi2_surrogate"].get<double>());
-  for (auto& cc : r.json["chi2_contributions"]) {
-    const std::string e = cc["experiment"].get<std::string>();
-    std::fprintf(stderr, " %s%s%s %.3g", r.experiments.empty() ? "" : std::filesystem::path(e).filename().c_str(),
-                 r.experiments.empty() ? "" : ":", cc["target"].get<std::string>().c_str(),
-                 cc["contribution"].is_number() ? cc["contribution"].get<double>() : NAN);
-  }
+  const auto& contributions = r.json["chi2_contributions"];
+  for (std::size_t k = 0; k < contributions.size() && k < r.objective.quantities.size(); ++k)  // (names as the targets)
+    std::fprintf(stderr, " %s %.3g", r.objective.quantities[k].c_str(),
+                 contributions[k]["contribution"].is_number() ? contributions[k]["contribution"].get<double>() : NAN);
   std::fprintf(stderr, "\n");
   for (auto& w : r.region.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::fprintf(stderr, "outputs in %s\n", out.c_str());
