@@ -180,7 +180,8 @@ CS_REGISTER_COMMAND(80, ([](CLI::App& app) {
                   "experiment file (default: the measured file's), or 'synthetic'; with one measured file only");
   sub->add_option("--budget", o->budget,
                   "DEM evaluations this calibration may make, those of a stopped earlier attempt at it included "
-                  "(runs of other calibrations or the grid found in the database are free)");
+                  "(runs of other calibrations or the grid found in the database are free); in a joint calibration each "
+                  "experiment's run at a point is one evaluation");
   sub->add_option("--verify", o->verify,
                   "DEM runs at the recovered set after the search, with seeds it did not use there: their angles "
                   "against the targets (calibration.json's verification); they come out of the budget (0: none)")
