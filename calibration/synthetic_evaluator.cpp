@@ -22,21 +22,31 @@
 
 namespace cs::calib {
 
-SyntheticConfig SyntheticConfig::parse(const std::string& spec) {
-  SyntheticConfig c;
+// Calls set(key, number) for each "key=value" of a comma-separated option list; `what` names the
+// list in errors (a value that is not a number, or below zero; set throws on an unknown key).
+template <class Set>
+static void parse_options(const std::string& spec, const std::string& what, Set&& set) {
   std::stringstream ss(spec);
   std::string item;
   while (std::getline(ss, item, ',')) {
     if (item.empty()) continue;
     auto eq = item.find('=');
-    require(eq != std::string::npos, "synthetic option", item, "expected key=value");
+    require(eq != std::string::npos, what, item, "expected key=value");
     std::string k = item.substr(0, eq), v = item.substr(eq + 1);
     double x = 0;
     try {
       x = std::stod(v);
     } catch (...) {
-      throw InputError("synthetic option " + k + " = " + v + ": not a number");
+      throw InputError(what + " " + k + " = " + v + ": not a number");
     }
+    set(k, x);
+    require(x >= 0, what + " " + k, v, "must be >= 0");
+  }
+}
+
+SyntheticConfig SyntheticConfig::parse(const std::string& spec) {
+  SyntheticConfig c;
+  parse_options(spec, "synthetic option", [&c](const std::string& k, double x) {
     if (k == "noise") c.noise_deg = x;
     else if (k == "mass_noise") c.mass_noise_kg = x;
     else if (k == "time_noise") c.time_noise_s = x;
@@ -45,8 +55,7 @@ SyntheticConfig SyntheticConfig::parse(const std::string& spec) {
     else if (k == "delay_ms") c.delay_ms = x;
     else throw InputError("synthetic option = " + k + ": unknown (noise, mass_noise, time_noise, "
                           "unmeasurable_below, degenerate, delay_ms)");
-    require(x >= 0, "synthetic option " + k, v, "must be >= 0");
-  }
+  });
   return c;
 }
 
@@ -142,24 +151,11 @@ EvalResult SyntheticRigEvaluator::evaluate(const EvalRequest& req) {
 // ---------------------------------------------------------------- the tilting box's stand-in
 SyntheticTiltConfig SyntheticTiltConfig::parse(const std::string& spec) {
   SyntheticTiltConfig c;
-  std::stringstream ss(spec);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    if (item.empty()) continue;
-    auto eq = item.find('=');
-    require(eq != std::string::npos, "synthetic-tilt option", item, "expected key=value");
-    std::string k = item.substr(0, eq), v = item.substr(eq + 1);
-    double x = 0;
-    try {
-      x = std::stod(v);
-    } catch (...) {
-      throw InputError("synthetic-tilt option " + k + " = " + v + ": not a number");
-    }
+  parse_options(spec, "synthetic-tilt option", [&c](const std::string& k, double x) {
     if (k == "noise") c.noise_deg = x;
     else if (k == "delay_ms") c.delay_ms = x;
     else throw InputError("synthetic-tilt option = " + k + ": unknown (noise, delay_ms)");
-    require(x >= 0, "synthetic-tilt option " + k, v, "must be >= 0");
-  }
+  });
   return c;
 }
 
