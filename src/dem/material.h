@@ -42,6 +42,12 @@ class MaterialTable {
   /// or turned into the contact's current tangent plane first (true; contact_model.h, Epsd2Rolling).
   void set_rolling_torque_in_tangent_plane(bool on);
   bool rolling_torque_in_tangent_plane() const { return rolling_tangent_plane_; }
+  /// The relative rotation of a particle-wall contact (the rolling law's w_rel): the particle's
+  /// own spin, as LIGGGHTS 3.8 takes it (false, the default: a wall's rotation is not seen, so a
+  /// grain turning with a rotating wall winds its rolling spring), or its spin less the wall's
+  /// (true: a grain at rest on a turning wall has no relative rotation). wall_contacts.cpp.
+  void set_wall_spin_subtracted(bool on) { wall_spin_subtracted_ = on; }
+  bool wall_spin_subtracted() const { return wall_spin_subtracted_; }
 
  private:
   void rebuild();
@@ -51,6 +57,7 @@ class MaterialTable {
   std::vector<PairCoefficients> table_;
   int n_ = 0;
   bool rolling_tangent_plane_ = false;
+  bool wall_spin_subtracted_ = false;
 };
 
 void validate(const Material& m);

@@ -40,9 +40,11 @@ struct NearTriangle {
   const double ri = p.radius[i];
   const double cr = ri - 0.5 * overlap;  // the lever arm c_i
   const Vec3 v_rel = p.v[i] + n.cross(cr * p.omega[i]) - in.moved.velocity(g, cp);
+  // The relative rotation: the particle's spin (LIGGGHTS 3.8) or its spin less the wall's.
+  const Vec3 w_rel = in.materials.wall_spin_subtracted() ? Vec3(p.omega[i] - in.moved.groups[g].omega) : p.omega[i];
   const int slot = ns < kWallSlots ? ns : -1;
   if (ns < kWallSlots) next_key[ns++] = key;
-  batch.add(static_cast<std::uint32_t>(i), slot, n, overlap, ri, p.mass[i], cr, v_rel, p.omega[i], hist, c);
+  batch.add(static_cast<std::uint32_t>(i), slot, n, overlap, ri, p.mass[i], cr, v_rel, w_rel, hist, c);
 }
 
 void set_slot_keys(WallSlots& slots, const std::int64_t* next_key, int ns) {

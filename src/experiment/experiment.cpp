@@ -193,6 +193,13 @@ void read_particle_and_materials(TableReader& root, Experiment& e) {
   require(frame == "liggghts-3.8" || frame == "tangent-plane", mats.path("rolling_torque_frame"),
           "\"" + frame + "\"", "must be \"liggghts-3.8\" or \"tangent-plane\"");
   e.rolling_torque_in_tangent_plane = frame == "tangent-plane";
+  // A particle-wall contact's relative rotation: "particle-spin" (LIGGGHTS 3.8, the default: the
+  // particle's own spin, a wall's rotation unseen) or "relative-spin" (the particle's spin less the
+  // wall's, so that a grain turning with a rotating hold or box does not wind its rolling spring).
+  const std::string walls = mats.string_or("rolling_at_walls", "particle-spin");
+  require(walls == "particle-spin" || walls == "relative-spin", mats.path("rolling_at_walls"), "\"" + walls + "\"",
+          "must be \"particle-spin\" or \"relative-spin\"");
+  e.wall_spin_subtracted = walls == "relative-spin";
   mats.finish();
 }
 

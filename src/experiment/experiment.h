@@ -80,6 +80,7 @@ struct Experiment {
   dem::Material wall_material;      // its restitution/friction/rolling are the particle-wall pair's
   bool wall_rolling_from_particle = true;
   bool rolling_torque_in_tangent_plane = false;  // [materials] rolling_torque_frame = "tangent-plane"
+  bool wall_spin_subtracted = false;             // [materials] rolling_at_walls = "relative-spin"
   FeedSpec feed;
   Numerics numerics;
   AtRestRule at_rest;

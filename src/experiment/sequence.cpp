@@ -137,6 +137,7 @@ Scenario engine_scenario(const Experiment& e, int threads, std::array<bool, 3> p
   s.periodic = periodic;
   dem::MaterialTable mats;
   mats.set_rolling_torque_in_tangent_plane(e.rolling_torque_in_tangent_plane);
+  mats.set_wall_spin_subtracted(e.wall_spin_subtracted);
   Scenario sc;
   sc.particle_material = mats.add(e.particle_material);
   sc.wall_material = mats.add(e.wall_material);

@@ -78,6 +78,9 @@ void write_material_section(std::ostream& os, const Experiment& e) {
   require(!e.rolling_torque_in_tangent_plane, "materials.rolling_torque_frame", "\"tangent-plane\"",
           "LIGGGHTS 3.8's epsd2 keeps the stored rolling torque as stored: only \"liggghts-3.8\" runs on "
           "--engine liggghts");
+  require(!e.wall_spin_subtracted, "materials.rolling_at_walls", "\"relative-spin\"",
+          "LIGGGHTS 3.8 takes a wall contact's relative rotation as the particle's own spin: only "
+          "\"particle-spin\" runs on --engine liggghts");
   auto num = deck_number;
   // Material: Table 2 / section 5.2 values from the experiment file.
   os << "# material (particle-particle from materials.particle, particle-wall from materials.wall)\n";

@@ -155,6 +155,39 @@ TEST(Rolling, TiltedPlaneStartsRollingAtAtanMuR) {
   EXPECT_NEAR(onset, rad2deg(std::atan(mu_r)), 0.5);
 }
 
+TEST(Rolling, AGrainOnATurningWallTurnsWithItOnlyWhenTheWallsSpinIsSubtracted) {
+  // A plane turned slowly (0.05 rad/s, 1.1 deg in all: far below tan^-1 mu_r) about an axis through
+  // the resting sphere's contact point. The sphere's contact with the plane is a rolling contact
+  // whose two bodies turn at different rates unless the sphere turns with the plane. With the
+  // wall's spin subtracted (rolling_at_walls = "relative-spin") the rolling spring winds with the
+  // plane's turn and carries the sphere round with it: its spin ends within 10 % of the plane's.
+  // As LIGGGHTS 3.8 takes it (the particle's own spin), the spring sees no relative rotation
+  // while the sphere is still, and the sphere stays still: its spin under 10 % of the plane's.
+  const double mu_r = 0.6, mu_s = 0.6, r = 0.025, g = 9.81, rate = 0.05;
+  for (bool subtracted : {false, true}) {
+    MaterialTable t = test::table(0.3, mu_s, mu_r);
+    t.set_wall_spin_subtracted(subtracted);
+    Settings s = test::box_settings(5e-5);
+    Simulation sim(s, t);
+    WallGroup plane = test::floor_plane();
+    plane.motion.axis_point = Vec3::Zero();
+    plane.motion.axis = Vec3::UnitY();
+    plane.motion.angle = [rate](double tt) { return tt < 0.2 ? 0.0 : -rate * (tt - 0.2); };
+    plane.motion.angular_rate = [rate](double tt) { return tt < 0.2 ? 0.0 : -rate; };
+    sim.add_wall_group(plane);
+    const double m = 4800 * 4.0 / 3.0 * kPi * r * r * r;
+    const double d0 = test::hertz_static_overlap(m * g, t.pair(0, 1).Ystar, r);
+    sim.add_particle(Vec3(0, 0, r - d0), Vec3::Zero(), Vec3::Zero(), r, 0);
+    while (sim.time() < 0.6) sim.step(20);
+    const double spin = sim.particles().omega[0].y(), wall = -rate;
+    if (subtracted)
+      EXPECT_NEAR(spin, wall, 0.1 * rate) << "relative spin";
+    else
+      EXPECT_NEAR(spin, 0.0, 0.1 * rate) << "particle spin (LIGGGHTS 3.8)";
+    EXPECT_EQ(t.wall_spin_subtracted(), subtracted);
+  }
+}
+
 TEST(Energy, ElasticFrictionlessGasInABox) {
   // e = 1, mu = 0: total energy (kinetic + rotational + elastic) within 0.1% over 1e5 steps.
   MaterialTable t = test::table(1.0, 0.0, 0.0);

@@ -189,6 +189,9 @@ TEST(TiltExperimentFile, UnknownKeyAndOtherBadInputAreRefused) {
   EXPECT_NE(error_of("[materials.particle]", "[materials]\nrolling_torque_frame = \"sideways\"\n[materials.particle]")
                 .find("materials.rolling_torque_frame = \"sideways\": must be"),
             std::string::npos);
+  EXPECT_NE(error_of("[materials.particle]", "[materials]\nrolling_at_walls = \"wall\"\n[materials.particle]")
+                .find("materials.rolling_at_walls = \"wall\": must be"),
+            std::string::npos);
   EXPECT_NE(error_of("hi = [1.3, 0.9, 1.5]", "hi = [1.3, 0.9, 1.2]").find("domain.lo/hi"), std::string::npos);
 }
 
