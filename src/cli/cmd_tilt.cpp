@@ -1,7 +1,8 @@
 // cargoslip CLI: `cargoslip tilt EXPERIMENT --mu-s A --mu-r B ...` runs the IMSBC Code's tilting-box
 // test (experiment/tilt_run.h: pour, strike off, tilt until the material slides) and writes a run
-// folder; `--checkpoint-every S` and `--resume` checkpoint a long run and continue it, as for the
-// rig and the hold; `--json` prints summary.json (slide_angle_deg, its sensitivity, the kinetic
+// folder, on the engine --engine names (engines/engines.h: ours, or LIGGGHTS on --np N ranks,
+// liggghts/tilt_liggghts.h); `--checkpoint-every S` and `--resume` checkpoint a long run on our
+// engine and continue it, as for the rig and the hold; `--json` prints summary.json (slide_angle_deg, its sensitivity, the kinetic
 // energy at the tilt's start, particles, particle-steps, wall seconds).
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,8 @@
 #include <sstream>
 
 #include "cli/command.h"
+#include "common/error.h"
+#include "engines/engines.h"
 #include "experiment/sequence.h"
 #include "experiment/tilt_experiment.h"
 #include "experiment/tilt_run.h"
@@ -24,6 +27,9 @@ struct TiltArgs {
   int threads = -1;
   bool json = false, no_snapshots = false, no_plots = false, quiet = false, resume = false;
   double checkpoint_every = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
+  std::string engine = "cargoslip";  // engines::engine_names()
+  int np = 1;                        // MPI ranks of each LIGGGHTS run
+  std::string samples = "all";       // --engine liggghts: time-series dumps in "all" phases or the "tilt" only
 };
 
 void print_outcome(const cs::experiment::TiltOutcome& r) {
@@ -58,17 +64,21 @@ void run(const TiltArgs& a) {
   opt.quiet = a.quiet || a.json;
   if (!std::isnan(a.checkpoint_every)) opt.checkpoint_every = a.checkpoint_every;
   opt.resume = a.resume;
+  cs::require(a.samples == "all" || a.samples == "tilt", "--samples", a.samples, "known: all, tilt");
+  cs::require(a.np >= 1, "--np", a.np, "must be >= 1");
+  const cs::engines::Engine engine =
+      cs::engines::engine(a.engine, {.np = a.np, .tilt_samples_all_phases = a.samples == "all"});
   if (!a.out.empty()) {
     opt.out_dir = a.out;
   } else {
     const TiltExperiment x = with_overrides(e, o);
     std::ostringstream os;
     os << "runs/" << x.base.name << "-mus" << x.base.particle_material.friction << "-mur"
-       << x.base.particle_material.rolling_friction << "-seed" << x.base.seed;
+       << x.base.particle_material.rolling_friction << "-seed" << x.base.seed << engine.run_folder_suffix();
     opt.out_dir = os.str();
   }
   stop_on_signals();  // Ctrl-C / kill: stop at the next chunk; the partial folder is removed or kept
-  const TiltOutcome r = run_tilt(e, o, opt);
+  const TiltOutcome r = engine.run_tilt(e, o, opt);
   if (a.json) {
     std::cout << r.summary.dump(2) << std::endl;
     return;
@@ -92,6 +102,10 @@ CS_REGISTER_COMMAND(37, [](CLI::App& app) {
                   "Save a checkpoint every SECONDS of wall clock (0: at every at-rest check); a stopped or "
                   "killed run keeps its partial folder and --resume continues it");
   sub->add_flag("--resume", a->resume, "Continue the stopped run in --out from its checkpoint (same experiment and options)");
+  sub->add_option("--engine", a->engine, "cargoslip (our engine) or liggghts (LIGGGHTS 3.8 via mpirun)");
+  sub->add_option("--np", a->np, "MPI ranks of LIGGGHTS (with --engine liggghts)");
+  sub->add_option("--samples", a->samples,
+                  "With --engine liggghts: time-series dumps in all phases (all, default) or the tilt phase only (tilt)");
   sub->add_flag("--no-snapshots", a->no_snapshots, "Write no HDF5/XDMF snapshot series");
   sub->add_flag("--no-plots", a->no_plots, "Do not run scripts/plot_tilt.py");
   sub->add_flag("--quiet", a->quiet, "No progress lines on stderr");

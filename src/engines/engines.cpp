@@ -6,6 +6,7 @@
 #include "common/error.h"
 #include "liggghts/hold_liggghts.h"
 #include "liggghts/rig_liggghts.h"
+#include "liggghts/tilt_liggghts.h"
 
 namespace cs::engines {
 
@@ -62,6 +63,17 @@ experiment::HoldOutcome Engine::run_hold(const experiment::HoldExperiment& e, co
     return liggghts::run_hold_liggghts(e, o, opt, {options.np, true}, deck);
   }
   return experiment::run_hold(e, o, opt);
+}
+
+experiment::TiltOutcome Engine::run_tilt(const experiment::TiltExperiment& e, const experiment::RigOverrides& o,
+                                         const experiment::TiltOptions& opt) const {
+  if (kind == EngineKind::liggghts) {
+    require_no_checkpoints(*this, opt.checkpoint_every, opt.resume);
+    liggghts::TiltDeckOptions deck;
+    deck.samples_all_phases = options.tilt_samples_all_phases;
+    return liggghts::run_tilt_liggghts(e, o, opt, {options.np, true}, deck);
+  }
+  return experiment::run_tilt(e, o, opt);
 }
 
 }  // namespace cs::engines

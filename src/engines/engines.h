@@ -1,4 +1,4 @@
-// cargoslip engines: the one door to the two engines that run the rig and the hold: our engine
+// cargoslip engines: the one door to the two engines that run the rig, the hold and the tilting box: our engine
 // ("cargoslip": experiment/rig_run.h, experiment/hold_run.h) and LIGGGHTS 3.8 ("liggghts":
 // src/liggghts/, each run `mpirun -np N liggghts`). A command turns its --engine name into an Engine
 // here and runs through it, never asking which engine it holds; the calibration's evaluator of an
@@ -9,6 +9,7 @@
 
 #include "experiment/hold_run.h"
 #include "experiment/rig_run.h"
+#include "experiment/tilt_run.h"
 
 namespace cs::engines {
 
@@ -17,6 +18,7 @@ enum class EngineKind { cargoslip, liggghts };
 struct EngineOptions {
   int np = 1;                           // MPI ranks of each LIGGGHTS run (LIGGGHTS only)
   bool hold_samples_all_phases = true;  // LIGGGHTS hold deck: time-series dumps in all phases, or the roll only
+  bool tilt_samples_all_phases = true;  // LIGGGHTS tilt deck: time-series dumps in all phases, or the tilt only
 };
 
 struct Engine {
@@ -33,6 +35,9 @@ struct Engine {
   /// The hold run (load, settle, roll) and its run folder; checkpoints as for run_rig.
   experiment::HoldOutcome run_hold(const experiment::HoldExperiment& e, const experiment::RigOverrides& o,
                                    const experiment::HoldOptions& opt) const;
+  /// The tilting box (pour, settle, strike off, tilt) and its run folder; checkpoints as for run_rig.
+  experiment::TiltOutcome run_tilt(const experiment::TiltExperiment& e, const experiment::RigOverrides& o,
+                                   const experiment::TiltOptions& opt) const;
 };
 
 /// The names --engine knows, in the order the error lists them: cargoslip, liggghts.

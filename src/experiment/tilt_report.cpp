@@ -200,6 +200,7 @@ void write_tilt_summary(TiltOutcome& out, const TiltRunRecord& rec, const analys
   j["rule_free"] = rule_free_json(out);
   j["spin_before_slide"] = spin_json(out);
   j["checkpoints"] = rec.checkpoints;
+  if (!rec.engine.is_null()) j["engine"] = rec.engine;
 }
 
 std::string timeseries_csv(const std::vector<TiltSample>& series) {
@@ -244,6 +245,12 @@ void write_tilt_files(RunFolder& folder, TiltOutcome& out, const TiltRunRecord& 
   write_frame_file(d / "final.h5", *rec.final_particles, rec.final_time);
   j["files"] = {{"experiment", "experiment.toml"}, {"summary", "summary.json"}, {"timeseries", "timeseries.csv"},
                 {"surface_profile", "surface_profile.csv"}, {"final", "final.h5"}};
+  if (rec.extra_files.is_object())
+    for (auto it = rec.extra_files.begin(); it != rec.extra_files.end(); ++it) j["files"][it.key()] = it.value();
+  if (!rec.notes.empty()) {
+    write_file_atomic(d / "README.md", rec.notes);
+    j["files"]["notes"] = "README.md";
+  }
   if (series) {
     j["files"]["snapshots"] = "snapshots.h5";
     j["files"]["xdmf"] = "snapshots.xdmf";

@@ -28,6 +28,9 @@ struct TiltRunRecord {
   dem::TimeStepReport time_step;
   nlohmann::json checkpoints;  // summary["checkpoints"]
   double tilt_start = 0;       // [s] (infinite: no tilt)
+  nlohmann::json engine;       // the engine's description (null: our engine, no "engine" key)
+  nlohmann::json extra_files;  // merged into summary["files"]
+  std::string notes;           // non-empty: written as the run folder's README.md (files.notes)
 };
 
 /// The slide rule of the file with its mass threshold: slide.mass_fraction x the content's mass.

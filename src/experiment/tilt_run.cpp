@@ -54,6 +54,42 @@ Scenario build_tilt_scenario(const TiltExperiment& x, int threads, std::shared_p
   return sc;
 }
 
+TiltSample tilt_sample(const dem::Particles& p, double time, double kinetic_energy, const TiltExperiment& x,
+                       const HoldPose& pose, const std::string& phase, analysis::SlipMonitor& sampler,
+                       const analysis::DisplacementMonitor& displaced) {
+  TiltSample r;
+  r.time = time;
+  r.angle = pose.angle;
+  r.rate = pose.rate;
+  r.phase = phase;
+  r.particles = p.size();
+  r.in_box = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (geometry::inside_box(x.box, analysis::to_hold_frame(pose, p.x[i]), x.base.particle.diameter)) ++r.in_box;
+  r.kinetic_energy = kinetic_energy;
+  r.moving_mass = sampler.add(time, p.x, p.v, p.mass, pose);
+  r.moving_mass_half = sampler.mass(0).back();
+  r.moving_mass_double = sampler.mass(2).back();
+  if (displaced.active()) r.displaced_mass = displaced.displaced_mass(p.id, p.x, p.mass, pose);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    r.kinetic_energy_box += 0.5 * p.mass[i] * analysis::velocity_relative_to_hold(pose, p.x[i], p.v[i]).squaredNorm();
+    r.max_spin = std::max(r.max_spin, p.omega[i].norm());
+  }
+  return r;
+}
+
+TiltProfileSample tilt_profile(const dem::Particles& p, double time, const TiltExperiment& x, const HoldPose& pose) {
+  std::vector<Vec3> xb(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) xb[i] = analysis::to_hold_frame(pose, p.x[i]);
+  const analysis::Region region{0, x.box.length, 0, x.box.width, 0, x.box.height + x.box.length};
+  return {time, pose.angle, analysis::box_surface_profile(xb, p.radius, region)};
+}
+
+bool tilt_profile_due(const TiltExperiment& x, std::size_t taken, double angle) {
+  const double next = static_cast<double>(taken) * x.slide.profile_every;
+  return next <= x.tilt.max_tilt + 1e-12 && angle >= next - 1e-12;
+}
+
 namespace {
 
 constexpr const char* kTiltCheckpointFormat = "cargoslip-tilt-checkpoint";
@@ -97,51 +133,6 @@ std::size_t strike_off(dem::Simulation& sim, const TiltExperiment& x) {
 
 TiltFrame grab(const dem::Simulation& s) {
   return {s.time(), s.stats().kinetic_energy, s.particles().id, s.particles().x, s.particles().mass};
-}
-
-// Mass and count of the grains inside the box (box frame), a grain diameter over the rim included.
-double mass_in_box(const TiltExperiment& x, const std::vector<Vec3>& xw, const std::vector<double>& m,
-                   const HoldPose& pose, std::size_t* count) {
-  double mass = 0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < xw.size(); ++i)
-    if (geometry::inside_box(x.box, analysis::to_hold_frame(pose, xw[i]), x.base.particle.diameter)) mass += m[i], ++n;
-  if (count) *count = n;
-  return mass;
-}
-
-// One sample of the time series (at an at-rest check).
-TiltSample take_sample(const dem::Simulation& s, const TiltExperiment& x, const HoldPose& pose,
-                       const std::string& phase, analysis::SlipMonitor& sampler,
-                       const analysis::DisplacementMonitor& displaced) {
-  const auto& p = s.particles();
-  TiltSample r;
-  r.time = s.time();
-  r.angle = pose.angle;
-  r.rate = pose.rate;
-  r.phase = phase;
-  r.particles = p.size();
-  mass_in_box(x, p.x, p.mass, pose, &r.in_box);
-  r.kinetic_energy = s.stats().kinetic_energy;
-  r.moving_mass = sampler.add(s.time(), p.x, p.v, p.mass, pose);
-  r.moving_mass_half = sampler.mass(0).back();
-  r.moving_mass_double = sampler.mass(2).back();
-  if (displaced.active()) r.displaced_mass = displaced.displaced_mass(p.id, p.x, p.mass, pose);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    r.kinetic_energy_box += 0.5 * p.mass[i] * analysis::velocity_relative_to_hold(pose, p.x[i], p.v[i]).squaredNorm();
-    r.max_spin = std::max(r.max_spin, p.omega[i].norm());
-  }
-  return r;
-}
-
-// The surface profile in the box frame over the box's footprint (grains up to a box length above
-// the floor, so a heap spilling over the rim is still seen).
-TiltProfileSample take_profile(const dem::Simulation& s, const TiltExperiment& x, const HoldPose& pose) {
-  const auto& p = s.particles();
-  std::vector<Vec3> xb(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) xb[i] = analysis::to_hold_frame(pose, p.x[i]);
-  const analysis::Region region{0, x.box.length, 0, x.box.width, 0, x.box.height + x.box.length};
-  return {s.time(), pose.angle, analysis::box_surface_profile(xb, p.radius, region)};
 }
 
 }  // namespace
@@ -322,7 +313,7 @@ void start_phase_actions(const PhaseSpec& ph, dem::Simulation& sim, const TiltEx
     *st.tilt_start = sim.time();
     st.before = grab(sim);
     displaced = analysis::DisplacementMonitor(st.before->id, st.before->x, tilt_pose(x, 0), x.slide.moved_distance);
-    st.out.profiles.push_back(take_profile(sim, x, tilt_pose(x, 0)));
+    st.out.profiles.push_back(tilt_profile(sim.particles(), sim.time(), x, tilt_pose(x, 0)));
   }
 }
 
@@ -330,10 +321,11 @@ void start_phase_actions(const PhaseSpec& ph, dem::Simulation& sim, const TiltEx
 void on_check(const dem::Simulation& s, const TiltExperiment& x, TiltState& st, const std::string& phase,
               analysis::SlipMonitor& sampler, const analysis::DisplacementMonitor& displaced) {
   const HoldPose pose = tilt_pose(x, s.time() - *st.tilt_start);
-  st.out.series.push_back(take_sample(s, x, pose, phase, sampler, displaced));
+  st.out.series.push_back(
+      tilt_sample(s.particles(), s.time(), s.stats().kinetic_energy, x, pose, phase, sampler, displaced));
   if (!std::isfinite(*st.tilt_start)) return;
-  const double next = static_cast<double>(st.out.profiles.size()) * x.slide.profile_every;
-  if (next <= x.tilt.max_tilt + 1e-12 && pose.angle >= next - 1e-12) st.out.profiles.push_back(take_profile(s, x, pose));
+  if (tilt_profile_due(x, st.out.profiles.size(), pose.angle))
+    st.out.profiles.push_back(tilt_profile(s.particles(), s.time(), x, pose));
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/free_surface.h"
+#include "analysis/pile_shape.h"
 #include "analysis/slip_detector.h"
 #include "experiment/rig_run.h"
 #include "experiment/sequence.h"
@@ -98,5 +99,19 @@ Scenario build_tilt_scenario(const TiltExperiment& x, int threads, std::shared_p
 
 /// Run the tilting box. InputError for bad input (nothing half-written is left in out_dir).
 TiltOutcome run_tilt(const TiltExperiment& e, const RigOverrides& o, const TiltOptions& opt);
+
+// ---------------------------------------------------------------- shared by both engines
+/// One row of the time series from a state at `time` (our engine's at-rest checks and LIGGGHTS'
+/// sample dumps alike): the sampler is fed, the displaced mass read from `displaced` when active.
+TiltSample tilt_sample(const dem::Particles& p, double time, double kinetic_energy, const TiltExperiment& x,
+                       const analysis::HoldPose& pose, const std::string& phase, analysis::SlipMonitor& sampler,
+                       const analysis::DisplacementMonitor& displaced);
+/// The surface profile in the box frame over the box's footprint (grains up to a box length above
+/// the floor, so a heap spilling over the rim is still seen).
+TiltProfileSample tilt_profile(const dem::Particles& p, double time, const TiltExperiment& x,
+                               const analysis::HoldPose& pose);
+/// Is the next profile due at this tilt angle (one every slide.profile_every, the first at the tilt's
+/// start, none beyond max_tilt), with `taken` profiles so far?
+bool tilt_profile_due(const TiltExperiment& x, std::size_t taken, double angle);
 
 }  // namespace cs::experiment

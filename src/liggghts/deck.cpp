@@ -49,6 +49,24 @@ std::int64_t liggghts_seed(std::uint64_t seed) {
 
 std::string phase_dump_name(const std::string& name) { return "phase_" + name + ".dump"; }
 
+std::string deck_min(const std::string& a, const std::string& b) {
+  return "((" + a + ")*((" + a + ")<=(" + b + "))+(" + b + ")*((" + a + ")>(" + b + ")))";
+}
+std::string deck_max(const std::string& a, const std::string& b) {
+  return "((" + a + ")*((" + a + ")>=(" + b + "))+(" + b + ")*((" + a + ")<(" + b + ")))";
+}
+
+std::string prime_seed_index(const std::string& name, std::int64_t from, std::int64_t n) {
+  std::string s = "variable " + name + " index";
+  std::int64_t p = from;
+  for (std::int64_t k = 0; k < n; ++k) {
+    s += " " + std::to_string(p);
+    for (++p; !is_prime(p); ++p) {
+    }
+  }
+  return s + "\n";
+}
+
 std::string deck_number(double v) {
   char b[40];
   std::snprintf(b, sizeof b, "%.12g", v);

@@ -82,6 +82,13 @@ extern const char* const kNeedSetup;  // "variable cs_pre string yes\n"
 std::string run_line(const std::string& steps);
 /// The end-state dump of a phase (or any moment) without a run: write_dump, no setup.
 std::string write_state_dump(const std::string& file);
+/// min(a, b) and max(a, b) as LIGGGHTS 3.8 formulas (its variable parser has no two-argument
+/// min/max: "Invalid special function"), from comparisons that give 1 or 0.
+std::string deck_min(const std::string& a, const std::string& b);
+std::string deck_max(const std::string& a, const std::string& b);
+/// "variable NAME index P1 P2 ...\n": n successive primes from `from` (the insertion seeds of an
+/// insertion re-created n times, one per re-creation).
+std::string prime_seed_index(const std::string& name, std::int64_t from, std::int64_t n);
 /// Emits one `run` of n steps into the deck (plain, or capped for stop_after_steps).
 using RunEmitter = std::function<void(std::int64_t n)>;
 /// The box (region domain, create_box with the two atom types), the neighbour skin (numerics.skin,

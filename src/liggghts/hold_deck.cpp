@@ -26,21 +26,8 @@ using experiment::PhaseSpec;
 
 namespace {
 
-bool is_prime(std::int64_t n) {
-  if (n < 2) return false;
-  for (std::int64_t d = 2; d * d <= n; ++d)
-    if (n % d == 0) return false;
-  return true;
-}
-
-// min(a, b) and max(a, b) as LIGGGHTS 3.8 formulas (its variable parser has no two-argument
-// min/max: "Invalid special function"), from comparisons that give 1 or 0.
-std::string fmin(const std::string& a, const std::string& b) {
-  return "((" + a + ")*((" + a + ")<=(" + b + "))+(" + b + ")*((" + a + ")>(" + b + ")))";
-}
-std::string fmax(const std::string& a, const std::string& b) {
-  return "((" + a + ")*((" + a + ")>=(" + b + "))+(" + b + ")*((" + a + ")<(" + b + ")))";
-}
+std::string fmin(const std::string& a, const std::string& b) { return deck_min(a, b); }
+std::string fmax(const std::string& a, const std::string& b) { return deck_max(a, b); }
 
 std::string num(double v) { return deck_number(v); }
 
@@ -255,14 +242,7 @@ void write_roll_phase(std::ostream& os, const HoldExperiment& h, const HoldDeck&
 // The insertion seeds of the spout's updates (an index variable): successive primes from the
 // deck's insertion seed, one per chunk.
 void write_spout_seeds(std::ostream& os, const std::string& pid, std::int64_t insert_seed, std::int64_t chunks) {
-  os << "variable " << pid << "_s index";
-  std::int64_t p = insert_seed;
-  for (std::int64_t k = 0; k < chunks; ++k) {
-    os << " " << p;
-    for (++p; !is_prime(p); ++p) {
-    }
-  }
-  os << "\n";
+  os << prime_seed_index(pid + "_s", insert_seed, chunks);
 }
 
 // The insertion region at the spout's height and its fix insert/rate/region for what is left of

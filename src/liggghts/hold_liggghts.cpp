@@ -27,23 +27,6 @@ using namespace cs::experiment;
 
 namespace {
 
-// "CS_<tag> <step> [value]" lines of the log (the run log reader keeps the rig's markers only).
-std::vector<std::pair<std::int64_t, double>> markers(const std::string& log, const std::string& tag) {
-  std::vector<std::pair<std::int64_t, double>> v;
-  std::istringstream in(log);
-  for (std::string l; std::getline(in, l);) {
-    if (l.rfind(tag + " ", 0) != 0) continue;
-    std::istringstream ls(l.substr(tag.size()));
-    std::int64_t s = 0;
-    double x = std::numeric_limits<double>::quiet_NaN();
-    if (ls >> s) {
-      ls >> x;
-      v.emplace_back(s, x);
-    }
-  }
-  return v;
-}
-
 // Reading the run back: the hold's pose at a step (its motion as the deck made it: each leg is
 // whole steps) and a dump's particles and step.
 struct HoldReadBack {
@@ -191,7 +174,7 @@ HoldOutcome run_hold_liggghts(const HoldExperiment& e0, const RigOverrides& o, c
 
   HoldRunRecord rec;
   const EndState end = read_phases(out, rec, lg, deck, deck_dir, rb, roll_index);
-  const auto spouts = markers(log_text, "CS_SPOUT");
+  const auto spouts = log_markers(log_text, "CS_SPOUT");
   analysis::SlipMonitor monitor(hold_slip_rule(h));
   read_time_series(out, rec, monitor, lg, spouts, deck, deck_dir, rb);
 

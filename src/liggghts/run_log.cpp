@@ -2,6 +2,7 @@
 #include "liggghts/run_log.h"
 
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "common/files.h"
@@ -68,5 +69,21 @@ RunLog parse_run_log_text(const std::string& text) {
 }
 
 RunLog parse_run_log(const std::filesystem::path& log) { return parse_run_log_text(read_file(log, "LIGGGHTS log")); }
+
+std::vector<std::pair<std::int64_t, double>> log_markers(const std::string& text, const std::string& tag) {
+  std::vector<std::pair<std::int64_t, double>> v;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) {
+    if (l.rfind(tag + " ", 0) != 0) continue;
+    std::istringstream ls(l.substr(tag.size()));
+    std::int64_t s = 0;
+    double x = std::numeric_limits<double>::quiet_NaN();
+    if (ls >> s) {
+      ls >> x;
+      v.emplace_back(s, x);
+    }
+  }
+  return v;
+}
 
 }  // namespace cs::liggghts

@@ -28,6 +28,9 @@ struct RunLog {
 };
 
 RunLog parse_run_log(const std::filesystem::path& log);
+/// The "<tag> <step> [value]" lines of a log's text, in order (value NaN where there is none): the
+/// markers a deck prints beyond the ones RunLog keeps (CS_SPOUT, CS_POUR, CS_STRUCK, ...).
+std::vector<std::pair<std::int64_t, double>> log_markers(const std::string& text, const std::string& tag);
 RunLog parse_run_log_text(const std::string& text);
 
 }  // namespace cs::liggghts
