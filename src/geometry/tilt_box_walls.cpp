@@ -87,6 +87,53 @@ dem::WallGroup build_tilt_box_walls(const TiltBoxDimensions& d, int wall_materia
   return g;
 }
 
+std::vector<dem::WallTriangle> tilt_box_conforming_mesh(const TiltBoxDimensions& d) {
+  validate(d);
+  std::vector<dem::WallTriangle> t;
+  const double L = d.length, W = d.width, H = d.height, z = d.depth, h = 0.5 * d.bar_width;
+  // The box: the polygons of build_tilt_box_walls, each rectangle as two triangles.
+  add_quad(t, Vec3(0, 0, 0), Vec3(L, 0, 0), Vec3(L, W, 0), Vec3(0, W, 0), 0);  // floor
+  add_quad(t, Vec3(0, 0, 0), Vec3(0, W, 0), Vec3(0, W, H), Vec3(0, 0, H), 0);  // the low end (hinge)
+  add_quad(t, Vec3(L, 0, 0), Vec3(L, 0, H), Vec3(L, W, H), Vec3(L, W, 0), 0);  // the high end
+  add_quad(t, Vec3(0, 0, 0), Vec3(0, 0, H), Vec3(L, 0, H), Vec3(L, 0, 0), 0);  // side y = 0
+  add_quad(t, Vec3(0, W, 0), Vec3(L, W, 0), Vec3(L, W, H), Vec3(0, W, H), 0);  // side y = width
+  // The bars' extents across their centre lines (half bars against the walls).
+  struct Span {
+    double lo, hi;
+  };
+  auto spans = [h](double extent, double pitch) {
+    std::vector<Span> v;
+    for (double c : bar_centres(extent, pitch)) v.push_back({std::max(0.0, c - h), std::min(extent, c + h)});
+    return v;
+  };
+  const std::vector<Span> xs = spans(L, d.pitch()), ys = spans(W, d.pitch());  // bars along y at xs, along x at ys
+  auto top = [&](double x0, double x1, double y0, double y1) {
+    add_quad(t, Vec3(x0, y0, z), Vec3(x1, y0, z), Vec3(x1, y1, z), Vec3(x0, y1, z), 0);
+  };
+  // Bar tops: the crossings, the bars along x between crossings, the bars along y between them.
+  for (const Span& sx : xs)
+    for (const Span& sy : ys) top(sx.lo, sx.hi, sy.lo, sy.hi);
+  for (const Span& sy : ys)
+    for (std::size_t k = 0; k + 1 < xs.size(); ++k) top(xs[k].hi, xs[k + 1].lo, sy.lo, sy.hi);
+  for (const Span& sx : xs)
+    for (std::size_t k = 0; k + 1 < ys.size(); ++k) top(sx.lo, sx.hi, ys[k].hi, ys[k + 1].lo);
+  // Faces into the openings (facing -y at a bar's low side, +y at its high side; likewise in x),
+  // one per opening they border.
+  for (const Span& sy : ys)
+    for (std::size_t k = 0; k + 1 < xs.size(); ++k) {
+      const double x0 = xs[k].hi, x1 = xs[k + 1].lo;
+      if (sy.lo > 0) add_quad(t, Vec3(x0, sy.lo, 0), Vec3(x1, sy.lo, 0), Vec3(x1, sy.lo, z), Vec3(x0, sy.lo, z), 0);
+      if (sy.hi < W) add_quad(t, Vec3(x0, sy.hi, 0), Vec3(x0, sy.hi, z), Vec3(x1, sy.hi, z), Vec3(x1, sy.hi, 0), 0);
+    }
+  for (const Span& sx : xs)
+    for (std::size_t k = 0; k + 1 < ys.size(); ++k) {
+      const double y0 = ys[k].hi, y1 = ys[k + 1].lo;
+      if (sx.lo > 0) add_quad(t, Vec3(sx.lo, y0, 0), Vec3(sx.lo, y0, z), Vec3(sx.lo, y1, z), Vec3(sx.lo, y1, 0), 0);
+      if (sx.hi < L) add_quad(t, Vec3(sx.hi, y0, 0), Vec3(sx.hi, y1, 0), Vec3(sx.hi, y1, z), Vec3(sx.hi, y0, z), 0);
+    }
+  return t;
+}
+
 bool inside_box(const TiltBoxDimensions& d, const Vec3& x, double above_rim) {
   return x.x() >= 0 && x.x() <= d.length && x.y() >= 0 && x.y() <= d.width && x.z() >= 0 &&
          x.z() <= d.height + above_rim;

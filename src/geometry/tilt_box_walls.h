@@ -36,6 +36,16 @@ std::vector<double> bar_centres(double extent, double pitch);
 /// as polygons, and the grating as one mesh (bar tops and the bars' faces into the openings).
 dem::WallGroup build_tilt_box_walls(const TiltBoxDimensions& d, int wall_material);
 
+/// The same surfaces as build_tilt_box_walls (floor, ends, sides, the grating's bar tops and the
+/// bars' faces into the openings) as one conforming triangle mesh, for a LIGGGHTS mesh wall: the
+/// bar tops cut at every crossing (a crossing's square once, the bars' tops between crossings beside
+/// it, sharing its edges) and the faces cut between crossings, so no two triangles overlap and no
+/// triangle is a sliver (LIGGGHTS refuses elements whose smallest angle is below its curvature,
+/// 0.26 deg, as a 1.8 m bar 5 mm wide cut in two triangles is; and it would count a grain on a
+/// crossing once per overlapping bar top, where our engine's one surface counts it once). The parts
+/// of the faces inside a crossing bar, which no grain can reach, are left out.
+std::vector<dem::WallTriangle> tilt_box_conforming_mesh(const TiltBoxDimensions& d);
+
 /// Is the box-frame point inside the box: between its walls, above its floor and below its rim by
 /// up to `above_rim` over it (a grain of a bed struck level may stand a little above the rim)?
 bool inside_box(const TiltBoxDimensions& d, const dem::Vec3& x_box, double above_rim = 0);

@@ -75,11 +75,10 @@ int plan_tilt(TiltDeck& d, const TiltExperiment& x) {
   return k;
 }
 
-// The box's walls and grating: one mesh, the triangles our engine's box is made of.
+// The box's walls and grating: one mesh, our engine's surfaces as a conforming mesh (no overlapping
+// bar tops, no slivers: geometry::tilt_box_conforming_mesh).
 void write_box_mesh(TiltDeck& d, const TiltExperiment& x, const fs::path& dir) {
-  const dem::WallGroup walls = geometry::build_tilt_box_walls(x.box, 1);
-  require(walls.planes.empty(), "box", "(tilt box walls)", "the deck writes the box's walls as one mesh");
-  io::write_stl(dir / "box.stl", walls.triangles, "box");
+  io::write_stl(dir / "box.stl", geometry::tilt_box_conforming_mesh(x.box), "box");
   d.meshes.push_back("box.stl");
 }
 

@@ -182,9 +182,11 @@ std::vector<std::string> tilt_differences(const TiltExperiment& x, const TiltDec
               "advanced once more) after each fix, region or dump change: at every move of the pour, the "
               "strike-off, and the tilt's start and end (liggghts/ deck, results/liggghts/README.md \"Run "
               "boundaries\"); our engine has no such set-ups");
-  v.push_back("walls: the box and the grating are one LIGGGHTS mesh of the triangles our engine's walls are made "
-              "of; where two grating bars cross, their tops overlap in one plane, which our engine treats as one "
-              "surface (one contact) and LIGGGHTS' mesh contact may count once per overlapping triangle");
+  v.push_back("walls: the box and the grating are one LIGGGHTS mesh of the same surfaces as our engine's walls, "
+              "triangulated otherwise (liggghts/box.stl: the bar tops cut at every crossing so that no triangles "
+              "overlap, where our engine's overlapping bar tops are one surface; no slivers, which LIGGGHTS "
+              "refuses); LIGGGHTS' mesh contact (its edge and corner rules between neighbouring triangles) is its "
+              "own");
   v.push_back(std::string("the time series: sample dumps every ") + std::to_string(deck.sample_steps) + " steps (" +
               fixed(double(deck.sample_steps) * dt, 4) + " s) on LIGGGHTS' step grid" +
               (opt.samples_all_phases ? "" : ", in the tilt phase only") +

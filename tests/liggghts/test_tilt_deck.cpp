@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <regex>
@@ -42,10 +43,10 @@ TEST(TiltDeck, TestBoxMeshMaterialPourStrikeAndTilt) {
   const auto d = liggghts::write_tilt_deck(x, dir);
   const std::string t = read_file(d.input);
 
-  // The box and its grating: one mesh, the very triangles of our engine's box, inside the box.
+  // The box and its grating: one mesh, our engine's surfaces as a conforming mesh, inside the box.
   ASSERT_EQ(d.meshes, std::vector<std::string>{"box.stl"});
   const auto tris = io::read_stl(dir / "box.stl");
-  EXPECT_EQ(tris.size(), geometry::build_tilt_box_walls(x.box, 1).triangles.size());
+  EXPECT_EQ(tris.size(), geometry::tilt_box_conforming_mesh(x.box).size());
   EXPECT_GT(tris.size(), 10u);  // floor and four walls (10 triangles) and the grating's bars
   for (const auto& tr : tris)
     for (const auto& v : {tr.a, tr.b, tr.c}) {
@@ -163,4 +164,49 @@ TEST(TiltDeck, WhatLiggghtsCannotExpressIsAnInputError) {
     EXPECT_TRUE(has(e.what(), "at_rest")) << e.what();
   }
   fs::remove_all(dir);
+}
+
+namespace {
+
+// The smallest angle of a triangle [deg].
+double smallest_angle_deg(const dem::WallTriangle& t) {
+  auto angle = [](const dem::Vec3& p, const dem::Vec3& q, const dem::Vec3& r) {
+    return std::acos(std::clamp((q - p).normalized().dot((r - p).normalized()), -1.0, 1.0)) * 180 / M_PI;
+  };
+  return std::min({angle(t.a, t.b, t.c), angle(t.b, t.c, t.a), angle(t.c, t.a, t.b)});
+}
+
+}  // namespace
+
+// The Code's box at 3:1 (tilt-box.toml: 1.8 x 1.2 m, 18 x 12 openings of 90 mm between 10 mm bars):
+// LIGGGHTS refused the two-triangle bars of our engine's walls (a half bar 5 mm by 1.8 m has a
+// smallest angle of 0.16 deg, below its curvature of 0.26 deg). The conforming mesh has none below
+// 3 deg, its bar tops cover the grating's footprint less the openings exactly once (no overlap),
+// and the faces into the openings are 4 per opening.
+TEST(TiltDeck, CodeBoxMeshIsConformingWithoutSlivers) {
+  const auto x = tilt("tilt-box");
+  const auto tris = geometry::tilt_box_conforming_mesh(x.box);
+  double min_angle = 180, top_area = 0, face_area = 0;
+  for (const auto& t : tris) {
+    min_angle = std::min(min_angle, smallest_angle_deg(t));
+    const dem::Vec3 n = (t.b - t.a).cross(t.c - t.a);
+    const bool at_top = std::fabs(t.a.z() - 0.075) < 1e-12 && std::fabs(t.b.z() - 0.075) < 1e-12 &&
+                        std::fabs(t.c.z() - 0.075) < 1e-12;
+    if (at_top) {
+      EXPECT_GT(n.z(), 0);  // facing up
+      top_area += 0.5 * n.norm();
+    } else if (std::fabs(n.z()) < 1e-12 && std::max({t.a.z(), t.b.z(), t.c.z()}) <= 0.075 + 1e-12) {
+      face_area += 0.5 * n.norm();
+    }
+  }
+  EXPECT_GT(min_angle, 3.0);
+  EXPECT_NEAR(top_area, 1.8 * 1.2 - 18 * 12 * 0.09 * 0.09, 1e-9);
+  EXPECT_NEAR(face_area, 18 * 12 * 4 * 0.09 * 0.075, 1e-9);
+  // The floor and the four walls as in our engine's walls.
+  const auto ours = geometry::build_tilt_box_walls(x.box, 1).triangles;
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(tris[k].a, ours[k].a);
+    EXPECT_EQ(tris[k].b, ours[k].b);
+    EXPECT_EQ(tris[k].c, ours[k].c);
+  }
 }
