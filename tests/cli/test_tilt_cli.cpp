@@ -94,3 +94,22 @@ TEST(TiltCli, JsonHasTheContractKeysAndTheFolderItsFiles) {
 }
 
 }  // namespace
+
+// `--engine liggghts` (issue 33): what it cannot do is refused before anything is written (so this
+// needs no LIGGGHTS installed): checkpoints, an unknown engine, an unknown --samples, --np below 1.
+TEST(TiltCli, LiggghtsEngineRefusesWhatItCannotDoAndWritesNothing) {
+  const fs::path out = temp_dir() / "liggghts-refused";
+  auto refused = [&](const std::string& flags, const std::string& message) {
+    const cs::test::CliResult r =
+        cs::test::run_cargoslip("tilt " + kTest.string() + " --out " + out.string() + " " + flags, true);
+    EXPECT_EQ(r.status, 2) << flags << ": " << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << flags << ": " << r.out;
+    EXPECT_FALSE(fs::exists(out)) << flags;
+    EXPECT_FALSE(fs::exists(out.string() + ".partial")) << flags;
+  };
+  refused("--engine liggghts --checkpoint-every 60",
+          "--engine = liggghts: checkpoints (--checkpoint-every, --resume) are for our engine only");
+  refused("--engine nope", "--engine = nope: unknown engine (known: cargoslip, liggghts)");
+  refused("--engine liggghts --samples roll", "--samples = roll: known: all, tilt");
+  refused("--engine liggghts --np 0", "--np = 0: must be >= 1");
+}

@@ -12,6 +12,7 @@
 #include "common/version.h"
 #include "engines/engines.h"
 #include "experiment/hold_experiment.h"
+#include "experiment/tilt_experiment.h"
 #include "tests/experiment/test_helpers.h"
 
 using namespace cs;
@@ -68,6 +69,10 @@ TEST(EngineDoor, LiggghtsRefusesCheckpoints) {
   experiment::HoldOptions ho;
   ho.resume = true;
   EXPECT_EQ(error_of([&] { lig.run_hold(hold, {}, ho); }), why);
+  const experiment::TiltExperiment tilt = experiment::read_tilt_experiment(experiment_file("tilt-box-test"));
+  experiment::TiltOptions to;
+  to.checkpoint_every = 60;
+  EXPECT_EQ(error_of([&] { lig.run_tilt(tilt, {}, to); }), why);
 }
 
 // Our engine behind the door is experiment::run_rig: the same outcome, bit for bit.
