@@ -26,9 +26,6 @@ using experiment::PhaseSpec;
 
 namespace {
 
-std::string fmin(const std::string& a, const std::string& b) { return deck_min(a, b); }
-std::string fmax(const std::string& a, const std::string& b) { return deck_max(a, b); }
-
 std::string num(double v) { return deck_number(v); }
 
 // The dump of the time-series samples (every check interval).
@@ -50,7 +47,7 @@ struct DeckRuns {
       return;
     }
     const std::string S = std::to_string(stop_after_steps);
-    os << run_line("$(" + fmin(expr, S + "-v_stepnow") + ")")
+    os << run_line("$(" + deck_min(expr, S + "-v_stepnow") + ")")
        << "if \"${stepnow} >= " << S << "\" then \"jump SELF cs_stop\"\n";
   }
   void of(std::int64_t n) const {
@@ -270,7 +267,7 @@ void write_spout_chunk(std::ostream& os, const HoldExperiment& h, const std::str
   const Experiment& e = h.base;
   const std::size_t n_charge = e.charge_particles();
   const std::string left = std::to_string(total_batches) + "-v_nbat";
-  os << "variable " << pid << "_kb equal $(" << fmin(std::to_string(KB), left) << ")\n";
+  os << "variable " << pid << "_kb equal $(" << deck_min(std::to_string(KB), left) << ")\n";
   // A chunk that cannot complete the charge (more left than its batches can insert at most:
   // LIGGGHTS rounds the batch's mean count up or down at random) runs as one `run`; otherwise
   // batch by batch, checked after each batch's first step (which inserts it), so the charge
@@ -317,7 +314,7 @@ void write_charge_phase(std::ostream& os, const HoldExperiment& h, const HoldDec
      << kNeedSetup;
   // Our engine's rule: sb = max(sb, min(pile top + clearance, hatch - region height)).
   const std::string highest = num(h.geometry.hatch_z - L.region_height);
-  os << "variable sb equal $(" << fmax("v_sb", fmin("c_ptop+" + num(L.clearance), highest)) << ")\n"
+  os << "variable sb equal $(" << deck_max("v_sb", deck_min("c_ptop+" + num(L.clearance), highest)) << ")\n"
      << "next " << pid << "_s\njump SELF " << pid << "_loop\n"
      << "print \"CS_PHASE_END " << name << " max_time ${stepnow}\"\n"
      << "jump SELF " << pid << "_end\n"
