@@ -26,22 +26,6 @@ using experiment::PhaseSpec;
 
 namespace {
 
-bool is_prime(std::int64_t n) {
-  if (n < 2) return false;
-  for (std::int64_t d = 2; d * d <= n; ++d)
-    if (n % d == 0) return false;
-  return true;
-}
-
-// min(a, b) and max(a, b) as LIGGGHTS 3.8 formulas (its variable parser has no two-argument
-// min/max: "Invalid special function"), from comparisons that give 1 or 0.
-std::string fmin(const std::string& a, const std::string& b) {
-  return "((" + a + ")*((" + a + ")<=(" + b + "))+(" + b + ")*((" + a + ")>(" + b + ")))";
-}
-std::string fmax(const std::string& a, const std::string& b) {
-  return "((" + a + ")*((" + a + ")>=(" + b + "))+(" + b + ")*((" + a + ")<(" + b + ")))";
-}
-
 std::string num(double v) { return deck_number(v); }
 
 // The dump of the time-series samples (every check interval).
@@ -63,7 +47,7 @@ struct DeckRuns {
       return;
     }
     const std::string S = std::to_string(stop_after_steps);
-    os << run_line("$(" + fmin(expr, S + "-v_stepnow") + ")")
+    os << run_line("$(" + deck_min(expr, S + "-v_stepnow") + ")")
        << "if \"${stepnow} >= " << S << "\" then \"jump SELF cs_stop\"\n";
   }
   void of(std::int64_t n) const {
@@ -255,14 +239,7 @@ void write_roll_phase(std::ostream& os, const HoldExperiment& h, const HoldDeck&
 // The insertion seeds of the spout's updates (an index variable): successive primes from the
 // deck's insertion seed, one per chunk.
 void write_spout_seeds(std::ostream& os, const std::string& pid, std::int64_t insert_seed, std::int64_t chunks) {
-  os << "variable " << pid << "_s index";
-  std::int64_t p = insert_seed;
-  for (std::int64_t k = 0; k < chunks; ++k) {
-    os << " " << p;
-    for (++p; !is_prime(p); ++p) {
-    }
-  }
-  os << "\n";
+  os << prime_seed_index(pid + "_s", insert_seed, chunks);
 }
 
 // The insertion region at the spout's height and its fix insert/rate/region for what is left of
@@ -290,7 +267,7 @@ void write_spout_chunk(std::ostream& os, const HoldExperiment& h, const std::str
   const Experiment& e = h.base;
   const std::size_t n_charge = e.charge_particles();
   const std::string left = std::to_string(total_batches) + "-v_nbat";
-  os << "variable " << pid << "_kb equal $(" << fmin(std::to_string(KB), left) << ")\n";
+  os << "variable " << pid << "_kb equal $(" << deck_min(std::to_string(KB), left) << ")\n";
   // A chunk that cannot complete the charge (more left than its batches can insert at most:
   // LIGGGHTS rounds the batch's mean count up or down at random) runs as one `run`; otherwise
   // batch by batch, checked after each batch's first step (which inserts it), so the charge
@@ -337,7 +314,7 @@ void write_charge_phase(std::ostream& os, const HoldExperiment& h, const HoldDec
      << kNeedSetup;
   // Our engine's rule: sb = max(sb, min(pile top + clearance, hatch - region height)).
   const std::string highest = num(h.geometry.hatch_z - L.region_height);
-  os << "variable sb equal $(" << fmax("v_sb", fmin("c_ptop+" + num(L.clearance), highest)) << ")\n"
+  os << "variable sb equal $(" << deck_max("v_sb", deck_min("c_ptop+" + num(L.clearance), highest)) << ")\n"
      << "next " << pid << "_s\njump SELF " << pid << "_loop\n"
      << "print \"CS_PHASE_END " << name << " max_time ${stepnow}\"\n"
      << "jump SELF " << pid << "_end\n"
