@@ -24,6 +24,12 @@ PLAN=(
   # The two tests written after the first material runs, each with its expected outcome stated in
   # its file before it ran: the walls' friction (0.5) and a smooth roll start (sinusoid).
   hold-d150-fastfill-wall0.5:0.7:0.6:1 hold-d150-fastfill-smooth:0.7:0.6:1
+  # The repeat in the tangent frame (EPSD2's stored torque turned into the tangent plane), decided
+  # 2026-12-22 by the frame test's stated rule (results/hold/ladder/README.md): the three materials,
+  # three seeds each.
+  hold-d150-fastfill-tangent:0.9:0.9:1 hold-d150-fastfill-tangent:0.7:0.6:1 hold-d150-fastfill-tangent:0.3:0.1:1
+  hold-d150-fastfill-tangent:0.7:0.6:2 hold-d150-fastfill-tangent:0.9:0.9:2 hold-d150-fastfill-tangent:0.3:0.1:2
+  hold-d150-fastfill-tangent:0.7:0.6:3 hold-d150-fastfill-tangent:0.9:0.9:3 hold-d150-fastfill-tangent:0.3:0.1:3
   hold-d100-slice:0.7:0.6:1
   hold-d100:0.7:0.6:1 hold-d100:0.7:0.6:2 hold-d100:0.7:0.6:3
   hold-d75:0.7:0.6:1
