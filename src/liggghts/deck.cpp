@@ -170,6 +170,25 @@ void write_at_rest_loop(std::ostream& os, const std::string& pid, const std::str
      << "label " << pid << "_end\n";
 }
 
+void write_plain_phase(std::ostream& os, const PhaseSpec& ph, const std::string& pid, std::int64_t max_steps,
+                       std::int64_t min_steps, std::int64_t check_steps, std::int64_t chunk_steps,
+                       const experiment::AtRestRule& rule, const RunEmitter& run) {
+  if (ph.until == "at_rest") {
+    write_at_rest_loop(os, pid, ph.name, max_steps, min_steps, check_steps, rule, run);
+  } else if (ph.until == "time") {
+    write_timed_steps(os, pid, ph.name, max_steps, chunk_steps, run);
+    os << "print \"CS_PHASE_END " << ph.name << " time ${stepnow}\"\n";
+  } else {
+    throw InputError("phases." + ph.name + ".until = \"" + ph.until + "\": no LIGGGHTS form for this rule");
+  }
+}
+
+void write_phase_end_state(std::ostream& os, const std::string& phase_name, std::vector<std::string>& dumps) {
+  const std::string dump = phase_dump_name(phase_name);
+  dumps.push_back(dump);
+  os << write_state_dump(dump) << "\n";
+}
+
 // ---------------------------------------------------------------- reading a run back
 void open_run_place(RunPlace& place, const std::optional<fs::path>& out_dir, const experiment::Experiment& e,
                     const fs::path& source) {
@@ -499,18 +518,10 @@ void write_phases(std::ostream& os, Deck& d, const Experiment& e, DeckWalls& wal
               "the LIGGGHTS deck has one feed: only one phase may feed the charge");
       feed_used = true;
       write_charge_phase(os, e, d, ph, pid, max_steps, chunk_run);
-    } else if (ph.until == "at_rest") {
-      write_at_rest_loop(os, pid, ph_name, max_steps, min_steps, d.check_steps, e.at_rest, chunk_run);
-    } else if (ph.until == "time") {
-      write_timed_steps(os, pid, ph_name, max_steps, d.check_steps, chunk_run);
-      os << "print \"CS_PHASE_END " << ph_name << " time ${stepnow}\"\n";
     } else {
-      throw InputError("phases." + ph.name + ".until = \"" + ph.until + "\": no LIGGGHTS form for this rule");
+      write_plain_phase(os, ph, pid, max_steps, min_steps, d.check_steps, d.check_steps, e.at_rest, chunk_run);
     }
-    // The phase's end state.
-    const std::string dump = phase_dump_name(ph.name);
-    d.phase_dumps.push_back(dump);
-    os << write_state_dump(dump) << "\n";
+    write_phase_end_state(os, ph.name, d.phase_dumps);
   }
 }
 

@@ -105,6 +105,14 @@ void write_timed_steps(std::ostream& os, const std::string& loop_id, const std::
 void write_at_rest_loop(std::ostream& os, const std::string& pid, const std::string& phase_name,
                         std::int64_t max_steps, std::int64_t min_steps, std::int64_t check_steps,
                         const experiment::AtRestRule& rule, const RunEmitter& run);
+/// A phase that every deck writes alike: until = "at_rest" (write_at_rest_loop) or "time" (its
+/// max_steps in runs of chunk_steps, then CS_PHASE_END); any other rule has no LIGGGHTS form and is
+/// refused (InputError naming phases.<name>.until).
+void write_plain_phase(std::ostream& os, const experiment::PhaseSpec& ph, const std::string& pid,
+                       std::int64_t max_steps, std::int64_t min_steps, std::int64_t check_steps,
+                       std::int64_t chunk_steps, const experiment::AtRestRule& rule, const RunEmitter& run);
+/// A phase's end state: a dump named for the phase (phase_dump_name), its name appended to dumps.
+void write_phase_end_state(std::ostream& os, const std::string& phase_name, std::vector<std::string>& dumps);
 
 // ---------------------------------------------------------------- reading a run back
 /// A scratch folder removed when it goes out of scope (runs without an output folder).

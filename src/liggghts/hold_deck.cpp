@@ -350,17 +350,10 @@ void write_phases(std::ostream& os, HoldDeck& d, const HoldExperiment& h, const 
               "the LIGGGHTS deck has one feed: only one phase may feed the charge");
       feed_used = true;
       write_charge_phase(os, h, d, ph, pid, max_steps, runs);
-    } else if (ph.until == "at_rest") {
-      write_at_rest_loop(os, pid, name, max_steps, min_steps, d.check_steps, e.at_rest, runs.emitter());
-    } else if (ph.until == "time") {
-      write_timed_steps(os, pid, name, max_steps, d.chunk_steps, runs.emitter());
-      os << "print \"CS_PHASE_END " << name << " time ${stepnow}\"\n";
     } else {
-      throw InputError("phases." + name + ".until = \"" + ph.until + "\": no LIGGGHTS form for this rule");
+      write_plain_phase(os, ph, pid, max_steps, min_steps, d.check_steps, d.chunk_steps, e.at_rest, runs.emitter());
     }
-    const std::string dump = phase_dump_name(name);
-    d.phase_dumps.push_back(dump);
-    os << write_state_dump(dump) << "\n";
+    write_phase_end_state(os, name, d.phase_dumps);
   }
 }
 
