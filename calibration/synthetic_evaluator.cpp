@@ -108,24 +108,24 @@ std::uint64_t noise_seed(const EvalRequest& req, std::uint64_t salt) {
   }
   return h;
 }
+// Why a stand-in refuses the request ("" when it does not: every parameter known and >= 0),
+// after the configured delay (a stand-in for a run's wall time).
+std::string refused_parameters(const EvalRequest& req, const std::vector<std::string>& allowed, double delay_ms) {
+  for (auto& [k, x] : req.params) {
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) return "unknown parameter " + k;
+    if (!(x >= 0)) return "parameter " + k + " negative";
+  }
+  if (delay_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(delay_ms));
+  return "";
+}
 }  // namespace
 
 EvalResult SyntheticRigEvaluator::evaluate(const EvalRequest& req) {
   calls_++;
   auto t0 = std::chrono::steady_clock::now();
   EvalResult r;
-  std::vector<std::string> allowed = parameter_names();
-  for (auto& [k, x] : req.params) {
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      r.message = "unknown parameter " + k;
-      return r;
-    }
-    if (!(x >= 0)) {
-      r.message = "parameter " + k + " negative";
-      return r;
-    }
-  }
-  if (cfg_.delay_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(cfg_.delay_ms));
+  r.message = refused_parameters(req, parameter_names(), cfg_.delay_ms);
+  if (!r.message.empty()) return r;
   // Noise depends on the seed and the point (a different run is a different packing).
   std::mt19937_64 rng(noise_seed(req, 0));
   std::normal_distribution<double> n01(0.0, 1.0);
@@ -186,18 +186,8 @@ EvalResult SyntheticTiltEvaluator::evaluate(const EvalRequest& req) {
   calls_++;
   auto t0 = std::chrono::steady_clock::now();
   EvalResult r;
-  std::vector<std::string> allowed = parameter_names();
-  for (auto& [k, x] : req.params) {
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      r.message = "unknown parameter " + k;
-      return r;
-    }
-    if (!(x >= 0)) {
-      r.message = "parameter " + k + " negative";
-      return r;
-    }
-  }
-  if (cfg_.delay_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(cfg_.delay_ms));
+  r.message = refused_parameters(req, parameter_names(), cfg_.delay_ms);
+  if (!r.message.empty()) return r;
   std::mt19937_64 rng(noise_seed(req, 0x7469'6c74'2d62'6f78ull));  // "tilt-box": its own stream
   std::normal_distribution<double> n01(0.0, 1.0);
   for (auto& [k, x] : mean(req.params)) r.values[k] = x + cfg_.noise_deg * n01(rng);
