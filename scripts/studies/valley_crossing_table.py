@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Which test breaks the default rig's valley (issue 33): the table of the valley-crossing study.
 
-    python3 scripts/studies/valley_crossing_table.py RUNS_DIR OUT_DIR
+    python3 scripts/studies/valley_crossing_table.py RUNS_DIR OUT_DIR [--plot]
+
+(--plot: also OUT_DIR/valley-crossing.png, every target's runs and means along the valley, in units of
+its pooled replicate sd about the valley's mean, with matplotlib: run it with /usr/bin/python3.)
 
 Reads RUNS_DIR/{rig,tilt}-mus<A>-mur<B>-seed<S>/summary.json (scripts/studies/valley_crossing_run.sh)
 and writes OUT_DIR/valley-crossing-runs.csv (one row a run and target) and
@@ -44,7 +47,7 @@ def tilt_value(d, path):
         return fractions.get(path[len(head):])
     return get(d, path)
 
-def main(runs, out):
+def main(runs, out, plot=False):
     rx = re.compile(r"^(rig|tilt)-mus([0-9.]+)-mur([0-9.]+)-seed(\d+)$")
     rows = []
     for name in sorted(os.listdir(runs)):
@@ -116,12 +119,48 @@ def main(runs, out):
         w = csv.DictWriter(fh, fieldnames=list(table[0].keys()))
         w.writeheader(); w.writerows(table)
     os.replace(tmp, os.path.join(out, "valley-crossing.csv"))
+    if plot:
+        write_plot(os.path.join(out, "valley-crossing.png"), by, table, points, pos)
     for r in table:
         print("%-5s %-28s sd %8.4g  sep %6.2f +- %4.2f  line %6.2f  breaks %s" % (
             r["experiment"], r["target"], r["pooled_sd"], r["separation_end_to_end"], r["separation_se"],
             r["line_fit_change_over_sd"], r["breaks_valley"]))
 
+def write_plot(path, by, table, points, pos):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    n = len(table)
+    cols = 4
+    rows = (n + cols - 1) // cols
+    fig, axes = plt.subplots(rows, cols, figsize=(3.2 * cols, 2.6 * rows), squeeze=False)
+    for ax, r in zip(axes.flat, table):
+        g = by[(r["experiment"], r["target"])]
+        sd = r["pooled_sd"]
+        allv = [v for vs in g.values() for v in vs]
+        centre = sum(allv) / len(allv)
+        scale = sd if sd == sd and sd > 0 else 1.0
+        for p, vs in g.items():
+            ax.plot([pos[p]] * len(vs), [(v - centre) / scale for v in vs], "o", color="0.6", ms=3)
+        xs = sorted(g, key=lambda p: pos[p])
+        ax.plot([pos[p] for p in xs], [(sum(g[p]) / len(g[p]) - centre) / scale for p in xs], "-", color="C0")
+        ax.axhspan(-1, 1, color="C0", alpha=0.08)
+        ax.set_title("%s %s\nseparation %.2f +- %.2f sd" % (r["experiment"], r["target"],
+                     r["separation_end_to_end"], r["separation_se"]), fontsize=8)
+        ax.set_xticks([pos[p] for p in points])
+        ax.set_xticklabels(["(%g, %g)" % p for p in points], fontsize=6, rotation=30)
+        ax.tick_params(axis="y", labelsize=7)
+        ax.set_ylabel("(value - mean) / replicate sd", fontsize=7)
+    for ax in list(axes.flat)[n:]:
+        ax.axis("off")
+    fig.suptitle("Along the default rig's valley, low-mu_s arm (left) to high-mu_s arm (right)", fontsize=9)
+    fig.tight_layout()
+    tmp = path + ".tmp.png"
+    fig.savefig(tmp, dpi=110)
+    os.replace(tmp, path)
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
+    args = [a for a in sys.argv[1:] if a != "--plot"]
+    if len(args) != 2:
         sys.exit(__doc__)
-    main(sys.argv[1], sys.argv[2])
+    main(args[0], args[1], plot="--plot" in sys.argv)
