@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# The joint calibration on DEM runs (issue 33, acceptance 3): the default rig's four angles and the
+# tilting box's slide angle (3 deg/s, experiments/tilt-box-fast.toml) against targets simulated at a
+# known truth with seed 9001 (the searches' seeds start at 101), then the rig's angles alone on the
+# same run database, so that the two 95 % regions can be compared on the same runs.
+#   scripts/studies/joint_dem_run.sh [TRUTH ...]      TRUTH = MU_S:MU_R (default 0.7:0.6 0.45:0.35)
+# Per truth, in results/calibration/joint/<mus>-<mur>/: the two measured files (made by `grid
+# --point ... --write-measured`, one run each, uncertainty 0.5 deg: the rate study's margin, a choice
+# made 2026-12-22 before any of these runs), joint/ and rig-alone/. Every command resumes: the run
+# database keeps each finished run and the rig runs' checkpoints, so a killed study asked again
+# repeats no finished run (the budget counts those of a stopped attempt). BIN (default build/cargoslip),
+# THREADS per run (default 2), BUDGET per calibration (default 30).
+# Cost on this machine: a rig run ~11 min and a tilt run ~9 min of one core; a joint evaluation is
+# both: ~30 evaluations ~ 10 CPU-hours a truth.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+BIN=${BIN:-build/cargoslip}
+THREADS=${THREADS:-2}
+BUDGET=${BUDGET:-30}
+TRUTHS=(0.7:0.6 0.45:0.35)
+[ $# -gt 0 ] && TRUTHS=("$@")
+for t in "${TRUTHS[@]}"; do
+  IFS=: read -r mus mur <<< "$t"
+  dir="results/calibration/joint/$mus-$mur"
+  db="$dir/runs.h5"
+  mkdir -p "$dir"
+  [ -f "$dir/rig-measured.toml" ] || "$BIN" grid experiments/rig.toml --point "mu_s=$mus,mu_r=$mur" --seed 9001 \
+    --uncertainty 0.5 --write-measured "$dir/rig-measured.toml" --db "$db" --out "$dir/point-rig" --threads "$THREADS"
+  [ -f "$dir/tilt-measured.toml" ] || "$BIN" grid experiments/tilt-box-fast.toml --point "mu_s=$mus,mu_r=$mur" --seed 9001 \
+    --uncertainty 0.5 --write-measured "$dir/tilt-measured.toml" --db "$db" --out "$dir/point-tilt" --threads "$THREADS"
+  "$BIN" calibrate "$dir/rig-measured.toml" "$dir/tilt-measured.toml" --targets alpha1,alpha2,beta1,beta2,slide_deg \
+    --budget "$BUDGET" --db "$db" --out "$dir/joint" --threads "$THREADS"
+  "$BIN" calibrate "$dir/rig-measured.toml" --targets alpha1,alpha2,beta1,beta2 \
+    --budget "$BUDGET" --db "$db" --out "$dir/rig-alone" --threads "$THREADS"
+done
