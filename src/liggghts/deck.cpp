@@ -207,7 +207,7 @@ void open_run_place(RunPlace& place, const std::optional<fs::path>& out_dir, con
 }
 
 RunLog run_deck(const Tools& tools, int np, const RunPlace& place, const fs::path& input, const Progress& progress,
-                const std::string& what, std::string* log_text) {
+                const std::string& what, std::size_t phases, std::string* log_text) {
   progress.event("[liggghts] mpirun -np " + std::to_string(np) + " liggghts -in " + input.string());
   const fs::path log_file = place.deck_dir / "log.liggghts", out_file = place.deck_dir / "liggghts.out";
   const ProcessResult pr = run_liggghts(tools, np, input, log_file, out_file);
@@ -232,6 +232,8 @@ RunLog run_deck(const Tools& tools, int np, const RunPlace& place, const fs::pat
   }
   progress.event("[liggghts] done: " + std::to_string(lg.particle_steps) + " particle-steps in " +
                  std::to_string(lg.loop_seconds) + " s loop time");
+  require(lg.phases.size() == phases, "liggghts log", log_file.string(),
+          "has " + std::to_string(lg.phases.size()) + " phases, the experiment " + std::to_string(phases));
   return lg;
 }
 

@@ -136,9 +136,11 @@ void open_run_place(RunPlace& place, const std::optional<std::filesystem::path>&
 /// Run a written deck with `mpirun -np np liggghts` in place.deck_dir and parse its log (its
 /// text in *log_text if given). A failed run (non-zero exit or no end marker) keeps the deck and
 /// log beside the run folder (RUN.liggghts-failed) and throws, quoting LIGGGHTS' ERROR line;
-/// `what` names the run in the message ("run", "hold run").
+/// `what` names the run in the message ("run", "hold run"). A log whose phases are not the
+/// experiment's `phases` is an InputError naming the log.
 RunLog run_deck(const Tools& tools, int np, const RunPlace& place, const std::filesystem::path& input,
-                const Progress& progress, const std::string& what, std::string* log_text = nullptr);
+                const Progress& progress, const std::string& what, std::size_t phases,
+                std::string* log_text = nullptr);
 /// A dump's frame as particles of one density.
 dem::Particles to_particles(const io::ParticleFrame& f, double density);
 /// Particles, kinetic energy (translational + rotational), mean and max speed.

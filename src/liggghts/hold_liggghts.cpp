@@ -158,10 +158,7 @@ HoldOutcome run_hold_liggghts(const HoldExperiment& e0, const RigOverrides& o, c
   const Scenario sc = build_hold_scenario(h, 1, std::make_shared<double>(std::numeric_limits<double>::infinity()));
 
   std::string log_text;
-  const RunLog lg = run_deck(tools, eng.np, place, deck.input, progress, "hold run", &log_text);
-  const fs::path log_file = deck_dir / "log.liggghts";
-  require(lg.phases.size() == e.phases.size(), "liggghts log", log_file.string(),
-          "has " + std::to_string(lg.phases.size()) + " phases, the experiment " + std::to_string(e.phases.size()));
+  const RunLog lg = run_deck(tools, eng.np, place, deck.input, progress, "hold run", e.phases.size(), &log_text);
 
   // The hold's motion as the deck made it: each leg is whole steps (deck.out_steps, back_steps).
   HoldReadBack rb{h, 0, dt, e.particle.density};

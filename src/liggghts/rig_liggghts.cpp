@@ -161,16 +161,13 @@ RigOutcome run_rig_liggghts(const Experiment& e0, const RigOverrides& o, const R
   const Deck deck = write_deck(e, deck_dir, dopt);
   const Scenario sc = build_scenario(e, 1);  // for the time-step report only
 
-  const RunLog lg = run_deck(tools, eng.np, place, deck.input, progress, "run");
-  const fs::path log_file = deck_dir / "log.liggghts";
+  const RunLog lg = run_deck(tools, eng.np, place, deck.input, progress, "run", e.phases.size());
   const double dt = e.numerics.dt;
   const double density = e.particle.density;
   auto read_phase = [&](std::size_t i) {
     const io::DumpFrame f = io::read_liggghts_dump(deck_dir / deck.phase_dumps.at(i), -1, dt);
     return std::make_pair(to_particles(f.frame, density), double(f.timestep) * dt);
   };
-  require(lg.phases.size() == e.phases.size(), "liggghts log", log_file.string(),
-          "has " + std::to_string(lg.phases.size()) + " phases, the experiment " + std::to_string(e.phases.size()));
   const std::int64_t inserted = lg.inserted >= 0 ? lg.inserted : 0;
   const EndState end = read_phases(out, lg, e, read_phase);
 

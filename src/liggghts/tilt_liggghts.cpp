@@ -221,10 +221,7 @@ TiltOutcome run_tilt_liggghts(const TiltExperiment& e0, const RigOverrides& o, c
   const Scenario sc = build_tilt_scenario(x, 1, std::make_shared<double>(std::numeric_limits<double>::infinity()));
 
   std::string log_text;
-  const RunLog lg = run_deck(tools, eng.np, place, deck.input, progress, "tilt run", &log_text);
-  const fs::path log_file = deck_dir / "log.liggghts";
-  require(lg.phases.size() == e.phases.size(), "liggghts log", log_file.string(),
-          "has " + std::to_string(lg.phases.size()) + " phases, the experiment " + std::to_string(e.phases.size()));
+  const RunLog lg = run_deck(tools, eng.np, place, deck.input, progress, "tilt run", e.phases.size(), &log_text);
 
   // The tilt as the deck made it: whole steps at deck.rate from the tilt phase's first step.
   TiltReadBack rb{x, 0, dt, e.particle.density};
