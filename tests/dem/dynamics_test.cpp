@@ -126,6 +126,22 @@ TEST(Rolling, InclineAcceleratesAtFiveSeventhsReduced) {
   EXPECT_NEAR(r.accel_late, a, 0.03 * a);
 }
 
+namespace {
+// A floor plane turned about the y axis through the origin at `rate` [rad/s] from t = 0.2 s (angle
+// -rate (t - 0.2)), and a sphere of radius r resting on it at the origin with its static overlap.
+void sphere_on_a_turning_floor(Simulation& sim, const MaterialTable& t, double r, double g, double rate) {
+  WallGroup plane = test::floor_plane();
+  plane.motion.axis_point = Vec3::Zero();
+  plane.motion.axis = Vec3::UnitY();
+  plane.motion.angle = [rate](double tt) { return tt < 0.2 ? 0.0 : -rate * (tt - 0.2); };
+  plane.motion.angular_rate = [rate](double tt) { return tt < 0.2 ? 0.0 : -rate; };
+  sim.add_wall_group(plane);
+  const double m = 4800 * 4.0 / 3.0 * kPi * r * r * r;
+  const double d0 = test::hertz_static_overlap(m * g, t.pair(0, 1).Ystar, r);
+  sim.add_particle(Vec3(0, 0, r - d0), Vec3::Zero(), Vec3::Zero(), r, 0);
+}
+}  // namespace
+
 TEST(Rolling, TiltedPlaneStartsRollingAtAtanMuR) {
   // A plane tilted slowly about an axis through the sphere's contact point: the sphere starts
   // to roll at theta = atan(mu_r) (mu_r < mu_s).
@@ -133,16 +149,8 @@ TEST(Rolling, TiltedPlaneStartsRollingAtAtanMuR) {
   MaterialTable t = test::table(0.3, mu_s, mu_r);
   Settings s = test::box_settings(5e-5);
   Simulation sim(s, t);
-  WallGroup plane = test::floor_plane();
-  plane.motion.axis_point = Vec3::Zero();
-  plane.motion.axis = Vec3::UnitY();
   // Rotation about +y by -theta lifts the -x side: the sphere rolls towards +x... either way.
-  plane.motion.angle = [rate](double tt) { return tt < 0.2 ? 0.0 : -rate * (tt - 0.2); };
-  plane.motion.angular_rate = [rate](double tt) { return tt < 0.2 ? 0.0 : -rate; };
-  sim.add_wall_group(plane);
-  const double m = 4800 * 4.0 / 3.0 * kPi * r * r * r;
-  const double d0 = test::hertz_static_overlap(m * g, t.pair(0, 1).Ystar, r);
-  sim.add_particle(Vec3(0, 0, r - d0), Vec3::Zero(), Vec3::Zero(), r, 0);
+  sphere_on_a_turning_floor(sim, t, r, g, rate);
   double onset = -1;
   while (sim.time() < 8.0 && onset < 0) {
     sim.step(20);
@@ -169,15 +177,7 @@ TEST(Rolling, AGrainOnATurningWallTurnsWithItOnlyWhenTheWallsSpinIsSubtracted) {
     t.set_wall_spin_subtracted(subtracted);
     Settings s = test::box_settings(5e-5);
     Simulation sim(s, t);
-    WallGroup plane = test::floor_plane();
-    plane.motion.axis_point = Vec3::Zero();
-    plane.motion.axis = Vec3::UnitY();
-    plane.motion.angle = [rate](double tt) { return tt < 0.2 ? 0.0 : -rate * (tt - 0.2); };
-    plane.motion.angular_rate = [rate](double tt) { return tt < 0.2 ? 0.0 : -rate; };
-    sim.add_wall_group(plane);
-    const double m = 4800 * 4.0 / 3.0 * kPi * r * r * r;
-    const double d0 = test::hertz_static_overlap(m * g, t.pair(0, 1).Ystar, r);
-    sim.add_particle(Vec3(0, 0, r - d0), Vec3::Zero(), Vec3::Zero(), r, 0);
+    sphere_on_a_turning_floor(sim, t, r, g, rate);
     while (sim.time() < 0.6) sim.step(20);
     const double spin = sim.particles().omega[0].y(), wall = -rate;
     if (subtracted)
