@@ -77,6 +77,8 @@ void dry_run(const HoldArgs& a, const cs::experiment::HoldExperiment& x) {
   std::printf("  on LIGGGHTS (cluster): %.4g core-hours at %.3g particle-steps/s per core (%s)\n",
               lc["core_hours"].get<double>(), lc["rate_particle_steps_per_s_per_core"].get<double>(),
               lc["rate_source"].get<std::string>().c_str());
+  if (!lc["runs_on_liggghts"].get<bool>())
+    std::printf("    (%s)\n", lc["runs_on_liggghts_note"].get<std::string>().c_str());
   for (const auto& [n, eff] : kClusterRanks)
     std::printf("    %d ranks: %.3g wall hours at an assumed parallel efficiency of %.0f %%\n", n,
                 lc["wall_hours_by_ranks"][std::to_string(n)].get<double>(), eff * 100);

@@ -195,7 +195,13 @@ nlohmann::json liggghts_cluster_cost(const HoldExperiment& x, const HoldCost& c,
           {"sample_dump_bytes_all_phases", frame_bytes * total_time / e.at_rest.check_interval},
           {"sample_dump_bytes_roll_only", frame_bytes * roll_time / e.at_rest.check_interval},
           {"snapshot_dump_bytes", frame_bytes * total_time / e.snapshot_interval},
-          {"dump_note", "about 160 bytes per particle and frame (11 text columns); use --samples roll on a cluster"}};
+          {"dump_note", "about 160 bytes per particle and frame (11 text columns); use --samples roll on a cluster"},
+          {"runs_on_liggghts", !e.rolling_torque_in_tangent_plane && !e.wall_spin_subtracted},
+          {"runs_on_liggghts_note",
+           e.rolling_torque_in_tangent_plane || e.wall_spin_subtracted
+               ? "this file's rolling law (materials.rolling_torque_frame / rolling_at_walls) is not LIGGGHTS "
+                 "3.8's, so LIGGGHTS cannot run it: the figures are what the same particle-steps would cost there"
+               : "yes"}};
 }
 
 }  // namespace cs::experiment
