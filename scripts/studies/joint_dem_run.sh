@@ -9,7 +9,8 @@
 # made 2026-12-22 before any of these runs), joint/ and rig-alone/. Every command resumes: the run
 # database keeps each finished run and the rig runs' checkpoints, so a killed study asked again
 # repeats no finished run (the budget counts those of a stopped attempt). BIN (default build/cargoslip),
-# THREADS per run (default 2), BUDGET per calibration (default 30).
+# THREADS per run (default 2), BUDGET per calibration (default 30), OUT (default
+# results/calibration/joint; a run in progress may work under runs/ and be copied when done).
 # Cost on this machine: a rig run ~11 min and a tilt run ~9 min of one core; a joint evaluation is
 # both: ~30 evaluations ~ 10 CPU-hours a truth.
 set -euo pipefail
@@ -17,11 +18,12 @@ cd "$(dirname "$0")/../.."
 BIN=${BIN:-build/cargoslip}
 THREADS=${THREADS:-2}
 BUDGET=${BUDGET:-30}
+OUT=${OUT:-results/calibration/joint}
 TRUTHS=(0.7:0.6 0.45:0.35)
 [ $# -gt 0 ] && TRUTHS=("$@")
 for t in "${TRUTHS[@]}"; do
   IFS=: read -r mus mur <<< "$t"
-  dir="results/calibration/joint/$mus-$mur"
+  dir="$OUT/$mus-$mur"
   db="$dir/runs.h5"
   mkdir -p "$dir"
   [ -f "$dir/rig-measured.toml" ] || "$BIN" grid experiments/rig.toml --point "mu_s=$mus,mu_r=$mur" --seed 9001 \
