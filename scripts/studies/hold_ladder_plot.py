@@ -5,7 +5,9 @@
 
 three panels against the grain diameter: the onset (the pre-registered rule, filled; the second
 detector decided 2026-12-22, open), the centre-of-gravity shift and the pile's repose angle after
-loading, each run a point (material by colour, the fast fill by a diamond), the mean +- sd over
+loading, each run a point (material by colour, the fast fill by a diamond; the tests' variants
+beside the ladder's runs: EPSD2's stored torque in the tangent plane with a black edge, 8 mm to the
+right, the walls' friction 0.5 as a square, 14 mm to the right), the mean +- sd over
 seeds of each (experiment, material) as a bar, and the paper's 50 mm values (16.0 deg, 1.3 m,
 33-35 deg) and the tank top's sliding angle as lines; a fourth panel puts each run's onsets against
 the theory for its own material (theory_cohesionless_deg of the table). A run without an onset is drawn at the
@@ -30,6 +32,16 @@ def num(v):
         return None
 
 
+def variant(exp):
+    """x offset [mm], marker edge colour (None: the material's) and marker of an experiment's runs."""
+    dx, edge = 0, None
+    if "-tangent" in exp:
+        dx, edge = 8, "k"
+    if "-wall0.5" in exp:
+        dx += 14
+    return dx, edge, ("s" if "-wall0.5" in exp else None)
+
+
 def main(src, out):
     rows = list(csv.DictReader(open(src)))
     if not rows:
@@ -45,21 +57,24 @@ def main(src, out):
     for (exp, mat, d), rs in groups.items():
         c = colours[mat]
         fast = "fastfill" in exp
-        shift = 4 if fast else -4  # fast fill a little to the right
+        dx, edge, mk = variant(exp)
+        shift = (4 if fast else -4) + dx  # fast fill a little to the right, the tests' variants further
+        marker = mk or ("D" if fast else "o")
+        mec = edge or c
         for k, (key, panel) in enumerate([("onset_deg", 0), ("cog_shift_m", 1), ("pile_repose_deg", 2)]):
             vals = [num(r[key]) for r in rs]
             for v in vals:
                 if v is None and key == "onset_deg":
                     ax[panel].plot(d + shift, 0.5, "x", color=c, ms=8)
                 elif v is not None:
-                    ax[panel].plot(d + shift, v, "D" if fast else "o", color=c, ms=6)
+                    ax[panel].plot(d + shift, v, marker, color=c, mec=mec, mew=1.5 if edge else 1, ms=6)
             got = [v for v in vals if v is not None]
             if len(got) >= 2:
                 ax[panel].errorbar(d + shift, mean(got), yerr=stdev(got), color=c, capsize=4, lw=1.5)
         for r in rs:
             v = num(r.get("onset_above_baseline_deg"))
             if v is not None:
-                ax[0].plot(d + shift, v, "D" if fast else "o", mfc="none", color=c, ms=8)
+                ax[0].plot(d + shift, v, marker, mfc="none", color=c, mec=mec, ms=8)
     # The fourth panel: each run's onsets against the theory for its own material (the rig's shear
     # angle at its (mu_s, mu_r) minus its own pile angle), with the 1:1 line and the tank top's angle.
     for r in rows:
@@ -82,6 +97,8 @@ def main(src, out):
         ax[2].plot([], [], "o", color=c, label=f"(mu_s, mu_r) = ({mat[0]}, {mat[1]})")
     ax[2].plot([], [], "D", color="grey", label="fast fill (64,000 t/h)")
     ax[2].plot([], [], "o", color="grey", label="paper's rate (16,000 t/h)")
+    ax[2].plot([], [], "D", color="grey", mec="k", mew=1.5, label="stored torque in the tangent plane")
+    ax[2].plot([], [], "s", color="grey", label="walls' friction 0.5 (test)")
     ax[0].plot([], [], "o", mfc="none", color="grey", label="second detector (2026-12-22)")
     ax[0].plot([], [], "x", color="grey", label="no onset under the rule")
     ax[0].axhline(16.0, color="k", ls="--", lw=1, label="paper 16.0 deg (50 mm)")
