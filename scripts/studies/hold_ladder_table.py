@@ -35,7 +35,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from hold_onset import onset_above_baseline  # noqa: E402  (scripts/hold_onset.py)
 
 COLS = ["experiment", "diameter_mm", "mu_s", "mu_r", "seed", "fill_t_h", "particles", "status", "onset_deg",
-        "onset_note", "onset_above_baseline_deg", "cog_shift_m", "cog_shift_at_max_roll_m", "pile_repose_deg", "ke_roll_start_J",
+        "onset_note", "rolling_torque_frame", "rolling_at_walls", "onset_above_baseline_deg", "cog_shift_m", "cog_shift_at_max_roll_m", "pile_repose_deg", "ke_roll_start_J",
         "settle_end", "rule_free_5pct_deg", "rule_free_25pct_deg", "rig_alpha_deg", "theory_cohesionless_deg", "wall_slide_deg", "particle_steps", "wall_s",
         "particle_steps_per_s", "code_version"]
 
@@ -75,8 +75,21 @@ def rig_alpha(mu_s, mu_r):
     return None
 
 
+def rolling_law(path):
+    """The run's [materials] rolling_torque_frame and rolling_at_walls, from the experiment.toml beside
+    its summary (the defaults, LIGGGHTS 3.8's, where the file names neither or is absent)."""
+    frame, walls = "liggghts-3.8", "particle-spin"
+    f = os.path.join(os.path.dirname(path), "experiment.toml")
+    if os.path.exists(f):
+        import tomllib
+        m = tomllib.load(open(f, "rb")).get("materials", {})
+        frame, walls = m.get("rolling_torque_frame", frame), m.get("rolling_at_walls", walls)
+    return frame, walls
+
+
 def row(path):
     j = json.load(open(path))
+    frame, walls = rolling_law(path)
     fb = j.get("slip_onset_above_baseline")
     if fb is None:
         fb_deg = fallback_from_timeseries(path, j)
@@ -94,6 +107,7 @@ def row(path):
         "fill_t_h": round(j["charge"]["mass_rate_t_h"]), "particles": j["charge"]["in_hold_at_end"],
         "status": j["status"], "onset_deg": on.get("roll_angle_deg") if on.get("found") else None,
         "onset_note": "" if on.get("found") else on.get("reason", "not found"),
+        "rolling_torque_frame": frame, "rolling_at_walls": walls,
         "onset_above_baseline_deg": fb_deg,
         "cog_shift_m": cog.get("shift_in_section_m"), "cog_shift_at_max_roll_m": cog.get("shift_at_max_roll_m"),
         "pile_repose_deg": pile.get("repose_deg"), "ke_roll_start_J": pile.get("kinetic_energy_at_roll_start_J"),
