@@ -1,5 +1,5 @@
-// cargoslip calibration: one run behind an evaluator that checkpoints (the rig's and the hold's
-// evaluators: rig_evaluator.cpp, hold_evaluator.cpp): its folder under the checkpoints' folder, a
+// cargoslip calibration: one run behind an evaluator that checkpoints (the rig's, the tilting box's
+// and the hold's evaluators: rig_evaluator.cpp, tilt_evaluator.cpp, hold_evaluator.cpp): its folder under the checkpoints' folder, a
 // resume from the checkpoint where an earlier, killed process left one, the folder's removal once
 // the database holds the result, and a failed run as a failed result.
 #pragma once
@@ -8,6 +8,8 @@
 #include <optional>
 #include <string>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "calibration/evaluator.h"
 #include "common/error.h"
@@ -58,6 +60,28 @@ inline double checked_progress_interval(double every_s) {
   require(std::isfinite(every_s) && every_s >= 0, "--progress-every", every_s, "must be >= 0 seconds");
   return every_s;
 }
+
+/// What the evaluators that run our engine in-process share (the rig's and the tilting box's): the
+/// experiment file they were made from, the threads of each run, where an unfinished run keeps its
+/// checkpoints and how often it reports progress, and the parameters a request may set.
+class EngineRunEvaluator : public Evaluator {
+ public:
+  EngineRunEvaluator(std::string path, int threads) : path_(std::move(path)), threads_(threads) {}
+  std::vector<std::string> parameter_names() const override {
+    return {"mu_s", "mu_r", "restitution", "wall_friction"};
+  }
+  std::string experiment_name() const override { return path_; }
+  void set_checkpoints(const std::string& dir, double every_s) override {
+    checkpoints_ = checked_checkpoints(dir, every_s);
+  }
+  void set_progress(double every_s) override { progress_every_ = checked_progress_interval(every_s); }
+
+ protected:
+  std::string path_;
+  int threads_;
+  RunCheckpoints checkpoints_;  // dir empty: none
+  double progress_every_ = 0;   // 0: quiet
+};
 
 /// A run that did not end "ok": r failed with "<what> run: <status>" (true); r as it was otherwise.
 inline bool run_failed(EvalResult& r, const std::string& status, const std::string& what) {

@@ -19,9 +19,9 @@ namespace cs::calib {
 namespace fs = std::filesystem;
 namespace {
 
-class RigEvaluator final : public Evaluator {
+class RigEvaluator final : public EngineRunEvaluator {
  public:
-  RigEvaluator(const std::string& path, int threads) : threads_(threads), path_(path) {
+  RigEvaluator(const std::string& path, int threads) : EngineRunEvaluator(path, threads) {
     const std::string text = read_file(path, "experiment");
     experiment_ = experiment::parse_experiment(text, path);
     require(experiment_.kind == "rig", "experiment " + path + " kind", experiment_.kind,
@@ -49,23 +49,11 @@ class RigEvaluator final : public Evaluator {
   }
 
   std::string experiment_hash() const override { return hash_; }
-  void set_checkpoints(const std::string& dir, double every_s) override {
-    checkpoints_ = checked_checkpoints(dir, every_s);
-  }
-  void set_progress(double every_s) override { progress_every_ = checked_progress_interval(every_s); }
-  std::vector<std::string> parameter_names() const override {
-    return {"mu_s", "mu_r", "restitution", "wall_friction"};
-  }
   std::map<std::string, double> base_material() const override { return base_material_of(experiment_); }
-  std::string experiment_name() const override { return path_; }
 
  private:
   experiment::Experiment experiment_;
   std::string hash_;
-  int threads_;
-  std::string path_;
-  RunCheckpoints checkpoints_;  // dir empty: none
-  double progress_every_ = 0;   // 0: quiet
 };
 
 }  // namespace

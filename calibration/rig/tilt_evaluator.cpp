@@ -12,9 +12,9 @@
 namespace cs::calib {
 namespace {
 
-class TiltEvaluator final : public Evaluator {
+class TiltEvaluator final : public EngineRunEvaluator {
  public:
-  TiltEvaluator(const std::string& path, int threads) : threads_(threads), path_(path) {
+  TiltEvaluator(const std::string& path, int threads) : EngineRunEvaluator(path, threads) {
     const std::string text = read_file(path, "experiment");
     experiment_ = experiment::parse_tilt_experiment(text, path);  // (InputError unless kind = "tilt_box")
     experiment_.base.source = path;
@@ -35,24 +35,12 @@ class TiltEvaluator final : public Evaluator {
   }
 
   std::string experiment_hash() const override { return hash_; }
-  std::vector<std::string> parameter_names() const override {
-    return {"mu_s", "mu_r", "restitution", "wall_friction"};
-  }
   std::map<std::string, double> base_material() const override { return base_material_of(experiment_.base); }
   std::string kind() const override { return "tilt_box"; }
-  std::string experiment_name() const override { return path_; }
-  void set_checkpoints(const std::string& dir, double every_s) override {
-    checkpoints_ = checked_checkpoints(dir, every_s);
-  }
-  void set_progress(double every_s) override { progress_every_ = checked_progress_interval(every_s); }
 
  private:
   experiment::TiltExperiment experiment_;
   std::string hash_;
-  int threads_;
-  std::string path_;
-  RunCheckpoints checkpoints_;
-  double progress_every_ = 0;
 };
 
 }  // namespace
