@@ -172,6 +172,16 @@ std::vector<PhaseSpec> read_phase_sequence(TableReader t) {
   return phases;
 }
 
+// An optional key naming one of two choices: false for `first` (the default where the key is
+// absent), true for `second`; anything else an InputError naming the key and both choices.
+static bool second_of_two(TableReader& t, const std::string& key, const std::string& first,
+                          const std::string& second) {
+  const std::string v = t.string_or(key, first);
+  require(v == first || v == second, t.path(key), "\"" + v + "\"",
+          "must be \"" + first + "\" or \"" + second + "\"");
+  return v == second;
+}
+
 void read_particle_and_materials(TableReader& root, Experiment& e) {
   {
     auto t = root.table("particle");
@@ -189,17 +199,11 @@ void read_particle_and_materials(TableReader& root, Experiment& e) {
   // EPSD2's stored rolling torque (src/dem/contact_model.h, Epsd2Rolling): "liggghts-3.8" keeps it
   // as stored (LIGGGHTS 3.8, the default); "tangent-plane" turns it into the contact's current
   // tangent plane first, so that a grain cannot spin up about a contact whose normal turns.
-  const std::string frame = mats.string_or("rolling_torque_frame", "liggghts-3.8");
-  require(frame == "liggghts-3.8" || frame == "tangent-plane", mats.path("rolling_torque_frame"),
-          "\"" + frame + "\"", "must be \"liggghts-3.8\" or \"tangent-plane\"");
-  e.rolling_torque_in_tangent_plane = frame == "tangent-plane";
+  e.rolling_torque_in_tangent_plane = second_of_two(mats, "rolling_torque_frame", "liggghts-3.8", "tangent-plane");
   // A particle-wall contact's relative rotation: "particle-spin" (LIGGGHTS 3.8, the default: the
   // particle's own spin, a wall's rotation unseen) or "relative-spin" (the particle's spin less the
   // wall's, so that a grain turning with a rotating hold or box does not wind its rolling spring).
-  const std::string walls = mats.string_or("rolling_at_walls", "particle-spin");
-  require(walls == "particle-spin" || walls == "relative-spin", mats.path("rolling_at_walls"), "\"" + walls + "\"",
-          "must be \"particle-spin\" or \"relative-spin\"");
-  e.wall_spin_subtracted = walls == "relative-spin";
+  e.wall_spin_subtracted = second_of_two(mats, "rolling_at_walls", "particle-spin", "relative-spin");
   mats.finish();
 }
 
