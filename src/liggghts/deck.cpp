@@ -124,6 +124,24 @@ void write_material_section(std::ostream& os, const Experiment& e) {
   os << "\n";
 }
 
+void write_deck_head(std::ostream& os, const Experiment& e, const std::string& kind, const std::string& case_what,
+                     const std::string& seed_note, bool periodic_y) {
+  const auto& pm = e.particle_material;
+  os << "# LIGGGHTS 3.8 input deck written by cargoslip " << version() << "\n"
+     << "# experiment: " << e.name << " (" << e.source.string() << "), kind " << kind << "\n";
+  if (!case_what.empty()) os << "# case: " << case_what << "\n";
+  os << "# mu_s = " << deck_number(pm.friction) << ", mu_r = " << deck_number(pm.rolling_friction)
+     << ", seed = " << e.seed << " (" << seed_note << ")\n"
+     << "# Run: mpirun -np N liggghts -in in.cargoslip\n"
+     << "# Atom type 1: particles; type 2: walls. Markers CS_* in the log are read back by cargoslip.\n\n";
+  os << "atom_style granular\natom_modify map array\nboundary f " << (periodic_y ? "p" : "f")
+     << " f\nnewton off\ncommunicate single vel yes\nunits si\n";
+  if (periodic_y) os << "processors * 1 *  # a thin periodic slice: no cut across y\n";
+  os << "\n";
+  write_domain_section(os, e);
+  write_material_section(os, e);
+}
+
 void write_domain_section(std::ostream& os, const Experiment& e) {
   auto num = deck_number;
   os << "region domain block " << num(e.domain.lo.x()) << " " << num(e.domain.hi.x()) << " " << num(e.domain.lo.y())
@@ -367,17 +385,7 @@ void set_up_deck(Deck& d, const Experiment& e, const fs::path& dir, const DeckOp
 
 // The header comments, the box, the neighbour settings and the material.
 void write_preamble(std::ostream& os, const Experiment& e, const Deck& d) {
-  const auto& pm = e.particle_material;
-  os << "# LIGGGHTS 3.8 input deck written by cargoslip " << version() << "\n"
-     << "# experiment: " << e.name << " (" << e.source.string() << "), kind " << e.kind << "\n"
-     << "# mu_s = " << num(pm.friction) << ", mu_r = " << num(pm.rolling_friction) << ", seed = " << e.seed
-     << " (LIGGGHTS insertion seed " << d.insert_seed << ")\n"
-     << "# Run: mpirun -np N liggghts -in in.cargoslip\n"
-     << "# Atom type 1: particles; type 2: walls. Markers CS_* in the log are read back by cargoslip.\n\n";
-  os << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\n"
-     << "units si\n\n";
-  write_domain_section(os, e);
-  write_material_section(os, e);
+  write_deck_head(os, e, e.kind, "", "LIGGGHTS insertion seed " + std::to_string(d.insert_seed));
 }
 
 // The wall groups' fixes: per group, primitive planes and one mesh of all its polygons. LIGGGHTS

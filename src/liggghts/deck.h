@@ -96,6 +96,13 @@ using RunEmitter = std::function<void(std::int64_t n)>;
 void write_domain_section(std::ostream& os, const experiment::Experiment& e);
 /// The material fixes (types 1 particle, 2 wall), pair style, timestep and gravity.
 void write_material_section(std::ostream& os, const experiment::Experiment& e);
+/// A deck's head, alike for every experiment kind: the header comments (cargoslip's version, the
+/// experiment and `kind`, the case where `case_what` is not empty, mu_s, mu_r and the seed with
+/// `seed_note` in brackets: how the deck's insertions use it), the atom style and boundary (periodic
+/// in y for a slice, its processors not cut across y), then write_domain_section and
+/// write_material_section.
+void write_deck_head(std::ostream& os, const experiment::Experiment& e, const std::string& kind,
+                     const std::string& case_what, const std::string& seed_note, bool periodic_y = false);
 /// `steps` steps in runs of check_steps, each followed by "CS_CHECK <phase> <step> ${nbelow}",
 /// then the remainder (no CS_PHASE_END). loop_id names the loop variable (<loop_id>_i).
 void write_timed_steps(std::ostream& os, const std::string& loop_id, const std::string& phase_name,

@@ -122,21 +122,10 @@ void write_hold_mesh(HoldDeck& d, const HoldExperiment& h, const fs::path& dir) 
 
 // The header comments, the box (periodic in y for a slice), the neighbour settings and the material.
 void write_preamble(std::ostream& os, const HoldExperiment& h, const HoldDeck& d) {
-  const Experiment& e = h.base;
-  const auto& pm = e.particle_material;
-  os << "# LIGGGHTS 3.8 input deck written by cargoslip " << version() << "\n"
-     << "# experiment: " << e.name << " (" << e.source.string() << "), kind hold\n"
-     << "# case: " << h.describe_case()["what"].get<std::string>() << "\n"
-     << "# mu_s = " << num(pm.friction) << ", mu_r = " << num(pm.rolling_friction) << ", seed = " << e.seed
-     << " (LIGGGHTS insertion seeds: successive primes from " << d.insert_seed << ", one per spout update)\n"
-     << "# Run: mpirun -np N liggghts -in in.cargoslip\n"
-     << "# Atom type 1: particles; type 2: walls. Markers CS_* in the log are read back by cargoslip.\n\n";
-  os << "atom_style granular\natom_modify map array\nboundary f " << (h.periodic() ? "p" : "f")
-     << " f\nnewton off\ncommunicate single vel yes\nunits si\n";
-  if (h.periodic()) os << "processors * 1 *  # a thin periodic slice: no cut across y\n";
-  os << "\n";
-  write_domain_section(os, e);
-  write_material_section(os, e);
+  write_deck_head(os, h.base, "hold", h.describe_case()["what"].get<std::string>(),
+                  "LIGGGHTS insertion seeds: successive primes from " + std::to_string(d.insert_seed) +
+                      ", one per spout update",
+                  h.periodic());
 }
 
 // The hold's mesh as the one wall, and the integrator.

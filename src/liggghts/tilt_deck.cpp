@@ -83,19 +83,9 @@ void write_box_mesh(TiltDeck& d, const TiltExperiment& x, const fs::path& dir) {
 }
 
 void write_preamble(std::ostream& os, const TiltExperiment& x, const TiltDeck& d) {
-  const Experiment& e = x.base;
-  const auto& pm = e.particle_material;
-  os << "# LIGGGHTS 3.8 input deck written by cargoslip " << version() << "\n"
-     << "# experiment: " << e.name << " (" << e.source.string() << "), kind tilt_box\n"
-     << "# case: " << x.describe_case()["what"].get<std::string>() << "\n"
-     << "# mu_s = " << num(pm.friction) << ", mu_r = " << num(pm.rolling_friction) << ", seed = " << e.seed
-     << " (LIGGGHTS insertion seeds: successive primes from " << d.insert_seed << ", one per move of the pour)\n"
-     << "# Run: mpirun -np N liggghts -in in.cargoslip\n"
-     << "# Atom type 1: particles; type 2: walls. Markers CS_* in the log are read back by cargoslip.\n\n";
-  os << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\n"
-     << "units si\n\n";
-  write_domain_section(os, e);
-  write_material_section(os, e);
+  write_deck_head(os, x.base, "tilt_box", x.describe_case()["what"].get<std::string>(),
+                  "LIGGGHTS insertion seeds: successive primes from " + std::to_string(d.insert_seed) +
+                      ", one per move of the pour");
 }
 
 void write_walls(std::ostream& os, const TiltDeck& d) {
