@@ -179,6 +179,8 @@ nlohmann::json liggghts_cluster_cost(const HoldExperiment& x, const HoldCost& c,
     if (ph.name == x.roll.phase) roll_time = ph.max_time;
   }
   const double frame_bytes = 160.0 * static_cast<double>(c.particles);
+  // LIGGGHTS 3.8 has only its own rolling law (deck.cpp's write_material_section refuses the others).
+  const bool runs_on_liggghts = !e.rolling_torque_in_tangent_plane && !e.wall_spin_subtracted;
   return {{"core_hours", core_hours},
           {"rate_particle_steps_per_s_per_core", rate},
           {"rate_source", rate == kLiggghtsRatePerCore
@@ -196,9 +198,9 @@ nlohmann::json liggghts_cluster_cost(const HoldExperiment& x, const HoldCost& c,
           {"sample_dump_bytes_roll_only", frame_bytes * roll_time / e.at_rest.check_interval},
           {"snapshot_dump_bytes", frame_bytes * total_time / e.snapshot_interval},
           {"dump_note", "about 160 bytes per particle and frame (11 text columns); use --samples roll on a cluster"},
-          {"runs_on_liggghts", !e.rolling_torque_in_tangent_plane && !e.wall_spin_subtracted},
+          {"runs_on_liggghts", runs_on_liggghts},
           {"runs_on_liggghts_note",
-           e.rolling_torque_in_tangent_plane || e.wall_spin_subtracted
+           !runs_on_liggghts
                ? "this file's rolling law (materials.rolling_torque_frame / rolling_at_walls) is not LIGGGHTS "
                  "3.8's, so LIGGGHTS cannot run it: the figures are what the same particle-steps would cost there"
                : "yes"}};
