@@ -13,12 +13,21 @@
 # results/calibration/joint; a run in progress may work under runs/ and be copied when done).
 # Cost on this machine: a rig run ~11 min and a tilt run ~9 min of one core; a joint evaluation is
 # both: ~30 evaluations ~ 10 CPU-hours a truth.
+# RIG and TILT (default experiments/rig.toml, experiments/tilt-box-fast.toml) name the two
+# experiments. The reduced study (decided 2026-12-22, before any of its runs, because the full one
+# costs ~20 CPU-hours: the same truths, seeds, uncertainty and budget on the small rig and the
+# small tilting box, ~20 s of CPU an evaluation; neither is the spec's test, and its regions are
+# those of these two experiments, not the default rig's):
+#   RIG=experiments/rig-small.toml TILT=experiments/tilt-box-test.toml \
+#     OUT=results/calibration/joint-reduced scripts/studies/joint_dem_run.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BIN=${BIN:-build/cargoslip}
 THREADS=${THREADS:-2}
 BUDGET=${BUDGET:-30}
 OUT=${OUT:-results/calibration/joint}
+RIG=${RIG:-experiments/rig.toml}
+TILT=${TILT:-experiments/tilt-box-fast.toml}
 TRUTHS=(0.7:0.6 0.45:0.35)
 [ $# -gt 0 ] && TRUTHS=("$@")
 for t in "${TRUTHS[@]}"; do
@@ -26,9 +35,9 @@ for t in "${TRUTHS[@]}"; do
   dir="$OUT/$mus-$mur"
   db="$dir/runs.h5"
   mkdir -p "$dir"
-  [ -f "$dir/rig-measured.toml" ] || "$BIN" grid experiments/rig.toml --point "mu_s=$mus,mu_r=$mur" --seed 9001 \
+  [ -f "$dir/rig-measured.toml" ] || "$BIN" grid "$RIG" --point "mu_s=$mus,mu_r=$mur" --seed 9001 \
     --uncertainty 0.5 --write-measured "$dir/rig-measured.toml" --db "$db" --out "$dir/point-rig" --threads "$THREADS"
-  [ -f "$dir/tilt-measured.toml" ] || "$BIN" grid experiments/tilt-box-fast.toml --point "mu_s=$mus,mu_r=$mur" --seed 9001 \
+  [ -f "$dir/tilt-measured.toml" ] || "$BIN" grid "$TILT" --point "mu_s=$mus,mu_r=$mur" --seed 9001 \
     --uncertainty 0.5 --write-measured "$dir/tilt-measured.toml" --db "$db" --out "$dir/point-tilt" --threads "$THREADS"
   "$BIN" calibrate "$dir/rig-measured.toml" "$dir/tilt-measured.toml" --targets alpha1,alpha2,beta1,beta2,slide_deg \
     --budget "$BUDGET" --db "$db" --out "$dir/joint" --threads "$THREADS"
