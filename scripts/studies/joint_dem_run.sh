@@ -14,12 +14,10 @@
 # Cost on this machine: a rig run ~11 min and a tilt run ~9 min of one core; a joint evaluation is
 # both: ~30 evaluations ~ 10 CPU-hours a truth.
 # RIG and TILT (default experiments/rig.toml, experiments/tilt-box-fast.toml) name the two
-# experiments. The reduced study (decided 2026-12-22, before any of its runs, because the full one
-# costs ~20 CPU-hours: the same truths, seeds, uncertainty and budget on the small rig and the
-# small tilting box, ~20 s of CPU an evaluation; neither is the spec's test, and its regions are
-# those of these two experiments, not the default rig's):
-#   RIG=experiments/rig-small.toml TILT=experiments/tilt-box-test.toml \
-#     OUT=results/calibration/joint-reduced scripts/studies/joint_dem_run.sh
+# experiments. A reduced study on the small rig and the CI's tilting box (tried 2026-12-22 to avoid
+# the full study's ~20 CPU-hours) cannot run: the CI box (experiments/tilt-box-test.toml, 6 grains of
+# 100 mm deep) gave no bulk slide by its rule at the truth (0.7, 0.6), seed 9001, to 75 deg (its
+# grains drained over the low rim one by one: 800 -> 416), so it has no target to calibrate against.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 BIN=${BIN:-build/cargoslip}
