@@ -201,6 +201,11 @@ void write_plain_phase(std::ostream& os, const PhaseSpec& ph, const std::string&
   }
 }
 
+void write_phase_start(std::ostream& os, std::size_t i, const PhaseSpec& ph) {
+  os << "# ---- phase " << i << " \"" << ph.name << "\" (until " << ph.until << ")\n";
+  os << "print \"CS_PHASE_START " << ph.name << " ${stepnow}\"\n";
+}
+
 void write_phase_end_state(std::ostream& os, const std::string& phase_name, std::vector<std::string>& dumps) {
   const std::string dump = phase_dump_name(phase_name);
   dumps.push_back(dump);
@@ -222,6 +227,12 @@ void open_run_place(RunPlace& place, const std::optional<fs::path>& out_dir, con
     place.scratch.emplace();
     place.deck_dir = place.scratch->path;
   }
+}
+
+LiggghtsRun::LiggghtsRun(bool quiet, const std::optional<fs::path>& out_dir, const Experiment& e,
+                         const fs::path& source)
+    : tools(find_tools()), progress(!quiet) {
+  open_run_place(place, out_dir, e, source);
 }
 
 RunLog run_deck(const Tools& tools, int np, const RunPlace& place, const fs::path& input, const Progress& progress,
@@ -275,6 +286,18 @@ dem::Particles to_particles(const io::ParticleFrame& f, double density) {
     p.add(f.id[i], f.x[i], f.has_velocity() ? f.v[i] : dem::Vec3::Zero(),
           f.has_angular_velocity() ? f.omega[i] : dem::Vec3::Zero(), f.radius[i], density, 0);
   return p;
+}
+
+DumpState read_dump_state(const fs::path& f, double dt, double density) {
+  const io::DumpFrame fr = io::read_liggghts_dump(f, -1, dt);
+  return {to_particles(fr.frame, density), fr.timestep};
+}
+
+std::string phase_at_step(const RunLog& lg, const Experiment& e, std::int64_t step) {
+  std::string phase;
+  for (std::size_t i = 0; i < lg.phases.size(); ++i)
+    if (step > lg.phases[i].start_step || i == 0) phase = e.phases[i].name;
+  return phase;
 }
 
 experiment::PhasePoint point_of(const dem::Particles& p, double time) {
@@ -331,6 +354,24 @@ experiment::PhaseRecord log_phase_record(const PhaseSpec& ph, const LogPhase& lp
   r.wall_seconds = lp.loop_seconds;
   if (ph.until == "charge_in" && lp.charge_in_step >= 0) r.charge_in_time = double(lp.charge_in_step) * dt;
   return r;
+}
+
+std::unique_ptr<experiment::SnapshotSeries> tidy_run_folder(const RunFolder& folder, nlohmann::json& extra_files,
+                                                            const fs::path& deck_dir, double dt, double density,
+                                                            bool snapshots, bool keep_deck) {
+  std::unique_ptr<experiment::SnapshotSeries> series;
+  if (snapshots) {
+    series = std::make_unique<experiment::SnapshotSeries>(folder.dir());
+    append_dump_frames(*series, deck_dir / "snapshots", dt, density);
+  }
+  std::error_code ec;
+  fs::remove_all(deck_dir / "snapshots", ec);
+  fs::remove_all(deck_dir / "samples", ec);
+  if (keep_deck)
+    extra_files = {{"liggghts_deck", "liggghts/in.cargoslip"}, {"liggghts_log", "liggghts/log.liggghts"}};
+  else
+    fs::remove_all(deck_dir, ec);
+  return series;
 }
 
 nlohmann::json engine_json(const RunLog& lg, int np, std::int64_t insert_seed) {
@@ -517,9 +558,7 @@ void write_phases(std::ostream& os, Deck& d, const Experiment& e, DeckWalls& wal
   for (std::size_t i = 0; i < e.phases.size(); ++i) {
     const PhaseSpec& ph = e.phases[i];
     const std::string pid = "ph" + std::to_string(i);
-    const std::string ph_name = ph.name;
-    os << "# ---- phase " << i << " \"" << ph.name << "\" (until " << ph.until << ")\n";
-    os << "print \"CS_PHASE_START " << ph_name << " ${stepnow}\"\n";
+    write_phase_start(os, i, ph);
     walls.remove(os, ph);
     const std::int64_t max_steps = experiment::steps_in(ph.max_time, dt);
     const std::int64_t min_steps = std::llround(ph.min_time / dt);

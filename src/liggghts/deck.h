@@ -6,11 +6,13 @@
 // written as LIGGGHTS loops (`run` in chunks, `if` on the mean/max particle speed). Markers
 // printed into the log (CS_PHASE_START/CS_CHARGE_IN/CS_CHECK/CS_PHASE_END) and one dump per
 // phase end let the run be read back. Whatever the deck cannot express is an InputError.
-// Also the pieces the hold's deck writer (hold_deck.h) and both read-backs share.
+// Also the pieces every deck writer and the hold's and the tilt's read-backs share (those of the
+// hold's and the tilt's one-mesh decks only: mesh_deck.h).
 #pragma once
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -118,6 +120,8 @@ void write_at_rest_loop(std::ostream& os, const std::string& pid, const std::str
 void write_plain_phase(std::ostream& os, const experiment::PhaseSpec& ph, const std::string& pid,
                        std::int64_t max_steps, std::int64_t min_steps, std::int64_t check_steps,
                        std::int64_t chunk_steps, const experiment::AtRestRule& rule, const RunEmitter& run);
+/// A phase's start: its comment line and the CS_PHASE_START marker (phase i of the sequence).
+void write_phase_start(std::ostream& os, std::size_t i, const experiment::PhaseSpec& ph);
 /// A phase's end state: a dump named for the phase (phase_dump_name), its name appended to dumps.
 void write_phase_end_state(std::ostream& os, const std::string& phase_name, std::vector<std::string>& dumps);
 
@@ -140,6 +144,22 @@ struct RunPlace {
 };
 void open_run_place(RunPlace& place, const std::optional<std::filesystem::path>& out_dir,
                     const experiment::Experiment& e, const std::filesystem::path& source);
+/// Where and with what a hold or tilt run on LIGGGHTS works: the tools found, the progress lines
+/// (none if quiet) and the run's place (open_run_place).
+struct LiggghtsRun {
+  LiggghtsRun(bool quiet, const std::optional<std::filesystem::path>& out_dir, const experiment::Experiment& e,
+              const std::filesystem::path& source);
+  Tools tools;
+  Progress progress;
+  RunPlace place;
+  /// The deck options of its read-back: samples always, snapshots only into a run folder and when asked.
+  template <class DeckOptions>
+  DeckOptions read_back_options(DeckOptions opt, bool snapshots) const {
+    opt.snapshots = opt.snapshots && place.folder && snapshots;
+    opt.samples = true;
+    return opt;
+  }
+};
 /// Run a written deck with `mpirun -np np liggghts` in place.deck_dir and parse its log (its
 /// text in *log_text if given). A failed run (non-zero exit or no end marker) keeps the deck and
 /// log beside the run folder (RUN.liggghts-failed) and throws, quoting LIGGGHTS' ERROR line;
@@ -150,6 +170,15 @@ RunLog run_deck(const Tools& tools, int np, const RunPlace& place, const std::fi
                 std::string* log_text = nullptr);
 /// A dump's frame as particles of one density.
 dem::Particles to_particles(const io::ParticleFrame& f, double density);
+/// A dump read back: its particles (of one density) and its step.
+struct DumpState {
+  dem::Particles particles;
+  std::int64_t step = 0;
+};
+DumpState read_dump_state(const std::filesystem::path& f, double dt, double density);
+/// The phase a step belongs to: the last phase of the log that started before it (the first phase
+/// at its own start).
+std::string phase_at_step(const RunLog& lg, const experiment::Experiment& e, std::int64_t step);
 /// Particles, kinetic energy (translational + rotational), mean and max speed.
 experiment::PhasePoint point_of(const dem::Particles& p, double time);
 /// The step of a dump file named <name>.<step>.dump.
@@ -165,6 +194,12 @@ void append_dump_frames(experiment::SnapshotSeries& series, const std::filesyste
 experiment::PhaseRecord log_phase_record(const experiment::PhaseSpec& ph, const LogPhase& lp,
                                          const experiment::PhasePoint& start, const experiment::PhasePoint& end,
                                          double dt);
+/// The run folder of a hold or tilt run after the read-back: the snapshot dumps as the same HDF5/XDMF
+/// series as our engine's (returned; none unless `snapshots`), the snapshot and sample dumps removed,
+/// and the deck and log kept (named in extra_files, merged into the summary's files) or removed.
+std::unique_ptr<experiment::SnapshotSeries> tidy_run_folder(const RunFolder& folder, nlohmann::json& extra_files,
+                                                            const std::filesystem::path& deck_dir, double dt,
+                                                            double density, bool snapshots, bool keep_deck);
 /// summary.json's "engine" keys that the rig and the hold share: LIGGGHTS, its version, ranks,
 /// command, insertion seed and loop time.
 nlohmann::json engine_json(const RunLog& lg, int np, std::int64_t insert_seed);

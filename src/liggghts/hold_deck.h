@@ -10,29 +10,22 @@
 #include <vector>
 
 #include "experiment/hold_experiment.h"
-#include "liggghts/deck.h"
+#include "liggghts/mesh_deck.h"
 
 namespace cs::liggghts {
 
-struct HoldDeckOptions {
-  bool snapshots = true;            // a dump every output.snapshot_interval (snapshots/snap.*.dump)
-  bool samples = true;              // time-series dumps every at_rest.check_interval (samples/sample.*.dump)
-  bool samples_all_phases = true;   // false: samples in the roll phase only (full-size runs)
-  // [s] loading: the insertion region follows the pile this often (whole batches); "time" phases
-  // run in `run` chunks this long (each LIGGGHTS run has a setup: ~1.5 s on one core for the full
-  // hold's domain, so runs are few and long).
-  double chunk_interval = 0.5;
+// The hold's deck options. chunk_interval: loading's spout follows the pile this often; each
+// LIGGGHTS run has a setup (~1.5 s on one core for the full hold's domain), so runs are few and long.
+// samples_all_phases false: samples in the roll phase only (full-size runs).
+struct HoldDeckOptions : MeshDeckOptions {
   std::int64_t stop_after_steps = -1;  // >= 0: the deck ends after this many steps (acceptance checks)
 };
 
-struct HoldDeck : Deck {
-  std::int64_t sample_steps = 0;        // steps between time-series samples
+struct HoldDeck : MeshDeck {
+  HoldDeck() : MeshDeck("hold_mesh") {}
   std::int64_t spout_batches = 0;       // insertion batches between spout updates
-  std::int64_t chunk_steps = 0;         // steps per run in "time" phases (>= check_steps)
   std::int64_t out_steps = 0, back_steps = 0;  // the roll's legs, in steps
   double rate_out = 0, rate_back = 0;   // constant profile: the legs' angular speeds [rad/s]
-  std::string sample_pattern = "samples/sample.*.dump";
-  std::string mesh_fix = "hold_mesh";
 };
 
 /// Write the hold's deck (in.cargoslip) and its mesh (hold.stl) into dir (created). InputError

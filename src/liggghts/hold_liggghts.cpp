@@ -34,24 +34,16 @@ struct HoldReadBack {
   std::int64_t roll_step = 0;  // the roll phase's first step
   double dt = 0, density = 0;
   analysis::HoldPose pose_at_step(std::int64_t s) const { return hold_pose(motion, double(s - roll_step) * dt); }
-  std::pair<dem::Particles, std::int64_t> read_dump(const fs::path& f) const {
-    const io::DumpFrame fr = io::read_liggghts_dump(f, -1, dt);
-    return std::make_pair(to_particles(fr.frame, density), fr.timestep);
-  }
+  DumpState read_dump(const fs::path& f) const { return read_dump_state(f, dt, density); }
 };
 
-// The run's end state: its particles and step.
-struct EndState {
-  dem::Particles particles;
-  std::int64_t step = 0;
-};
-
-// Phases: the log's markers and each phase's end dump; the frame before the roll.
-EndState read_phases(HoldOutcome& out, HoldRunRecord& rec, const RunLog& lg, const HoldDeck& deck,
+// Phases: the log's markers and each phase's end dump; the frame before the roll. Returns the
+// run's end state.
+DumpState read_phases(HoldOutcome& out, HoldRunRecord& rec, const RunLog& lg, const HoldDeck& deck,
                      const fs::path& deck_dir, const HoldReadBack& rb, int roll_index) {
   const Experiment& e = out.experiment.base;
   PhasePoint prev;  // the empty hold at t = 0
-  EndState end;
+  DumpState end;
   for (std::size_t i = 0; i < e.phases.size(); ++i) {
     const PhaseSpec& ph = e.phases[i];
     const LogPhase& lp = lg.phases[i];
@@ -85,8 +77,7 @@ void read_time_series(HoldOutcome& out, HoldRunRecord& rec, analysis::SlipMonito
     r.time = t;
     r.angle = pose.angle;
     r.rate = pose.rate;
-    for (std::size_t i = 0; i < lg.phases.size(); ++i)
-      if (step > lg.phases[i].start_step || i == 0) r.phase = e.phases[i].name;
+    r.phase = phase_at_step(lg, e, step);
     r.particles = p.size();
     r.kinetic_energy = point_of(p, t).kinetic_energy;
     r.slipped_mass = monitor.add(t, p.x, p.v, p.mass, pose);
@@ -112,25 +103,6 @@ nlohmann::json hold_engine_json(const RunLog& lg, int np, const HoldDeck& deck, 
   return j;
 }
 
-// The run folder: the snapshot dumps as the same HDF5/XDMF series as our engine's, the dumps
-// removed, and the deck and log kept (named in the summary's files) or removed.
-std::unique_ptr<SnapshotSeries> tidy_run_folder(const RunFolder& folder, HoldRunRecord& rec, const fs::path& deck_dir,
-                                                const HoldReadBack& rb, bool snapshots, bool keep_deck) {
-  std::unique_ptr<SnapshotSeries> series;
-  if (snapshots) {
-    series = std::make_unique<SnapshotSeries>(folder.dir());
-    append_dump_frames(*series, deck_dir / "snapshots", rb.dt, rb.density);
-  }
-  std::error_code ec;
-  fs::remove_all(deck_dir / "snapshots", ec);
-  fs::remove_all(deck_dir / "samples", ec);
-  if (keep_deck)
-    rec.extra_files = {{"liggghts_deck", "liggghts/in.cargoslip"}, {"liggghts_log", "liggghts/log.liggghts"}};
-  else
-    fs::remove_all(deck_dir, ec);
-  return series;
-}
-
 }  // namespace
 
 HoldOutcome run_hold_liggghts(const HoldExperiment& e0, const RigOverrides& o, const HoldOptions& opt,
@@ -143,22 +115,17 @@ HoldOutcome run_hold_liggghts(const HoldExperiment& e0, const RigOverrides& o, c
   out.experiment = with_overrides(e0, o);
   const HoldExperiment& h = out.experiment;
   const Experiment& e = h.base;
-  const Tools tools = find_tools();
-  Progress progress(!opt.quiet);
-
-  RunPlace place;
-  open_run_place(place, opt.out_dir, e, e0.base.source);
-  std::optional<RunFolder>& folder = place.folder;
-  const fs::path& deck_dir = place.deck_dir;
-  HoldDeckOptions dopt = deck_opt;
-  dopt.snapshots = deck_opt.snapshots && folder && opt.snapshots;
-  dopt.samples = true;
+  LiggghtsRun liggghts(opt.quiet, opt.out_dir, e, e0.base.source);
+  std::optional<RunFolder>& folder = liggghts.place.folder;
+  const fs::path& deck_dir = liggghts.place.deck_dir;
+  const HoldDeckOptions dopt = liggghts.read_back_options(deck_opt, opt.snapshots);
   const HoldDeck deck = write_hold_deck(h, deck_dir, dopt);
   const double dt = e.numerics.dt;
   const Scenario sc = build_hold_scenario(h, 1, std::make_shared<double>(std::numeric_limits<double>::infinity()));
 
   std::string log_text;
-  const RunLog lg = run_deck(tools, eng.np, place, deck.input, progress, "hold run", e.phases.size(), &log_text);
+  const RunLog lg = run_deck(liggghts.tools, eng.np, liggghts.place, deck.input, liggghts.progress, "hold run",
+                             e.phases.size(), &log_text);
 
   // The hold's motion as the deck made it: each leg is whole steps (deck.out_steps, back_steps).
   HoldReadBack rb{h, 0, dt, e.particle.density};
@@ -170,7 +137,7 @@ HoldOutcome run_hold_liggghts(const HoldExperiment& e0, const RigOverrides& o, c
   out.roll_end = double(lg.phases.at(roll_index).end_step) * dt;
 
   HoldRunRecord rec;
-  const EndState end = read_phases(out, rec, lg, deck, deck_dir, rb, roll_index);
+  const DumpState end = read_phases(out, rec, lg, deck, deck_dir, rb, roll_index);
   const auto spouts = log_markers(log_text, "CS_SPOUT");
   analysis::SlipMonitor monitor(hold_slip_rule(h));
   read_time_series(out, rec, monitor, lg, spouts, deck, deck_dir, rb);
@@ -184,7 +151,8 @@ HoldOutcome run_hold_liggghts(const HoldExperiment& e0, const RigOverrides& o, c
   rec.engine = hold_engine_json(lg, eng.np, deck, dopt);
 
   std::unique_ptr<SnapshotSeries> series;
-  if (folder) series = tidy_run_folder(*folder, rec, deck_dir, rb, dopt.snapshots, eng.keep_deck);
+  if (folder)
+    series = tidy_run_folder(*folder, rec.extra_files, deck_dir, dt, rb.density, dopt.snapshots, eng.keep_deck);
   finish_hold_run(out, monitor, rec, opt, folder ? &*folder : nullptr, std::move(series), t0);
   return out;
 }

@@ -14,27 +14,18 @@
 #include <string>
 
 #include "experiment/tilt_experiment.h"
-#include "liggghts/deck.h"
+#include "liggghts/mesh_deck.h"
 
 namespace cs::liggghts {
 
-struct TiltDeckOptions {
-  bool snapshots = true;            // a dump every output.snapshot_interval (snapshots/snap.*.dump)
-  bool samples = true;              // time-series dumps every at_rest.check_interval (samples/sample.*.dump)
-  bool samples_all_phases = true;   // false: samples in the tilt phase only
-  // [s] the pour's region follows the bed this often (whole batches: each move re-creates the
-  // insertion, a run with a set-up); "time" phases run in `run` chunks this long.
-  double chunk_interval = 0.5;
-};
+// The tilting box's deck options (samples_all_phases false: samples in the tilt phase only).
+struct TiltDeckOptions : MeshDeckOptions {};
 
-struct TiltDeck : Deck {
-  std::int64_t sample_steps = 0;   // steps between time-series samples
+struct TiltDeck : MeshDeck {
+  TiltDeck() : MeshDeck("box_mesh") {}
   std::int64_t pour_batches = 0;   // insertion batches between moves of the pour's region
-  std::int64_t chunk_steps = 0;    // steps per run in "time" phases (>= check_steps)
   std::int64_t tilt_steps = 0;     // the tilt's rotation, in steps (then held at its angle)
   double rate = 0;                 // [rad/s] the rotation's rate: max_tilt over whole steps
-  std::string sample_pattern = "samples/sample.*.dump";
-  std::string mesh_fix = "box_mesh";
 };
 
 /// Write the tilting box's deck (in.cargoslip) and its mesh (box.stl) into dir (created).

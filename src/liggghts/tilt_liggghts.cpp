@@ -42,15 +42,7 @@ struct TiltReadBack {
   std::int64_t tilt_step = 0;
   double dt = 0, density = 0;
   analysis::HoldPose pose_at_step(std::int64_t s) const { return tilt_pose(motion, double(s - tilt_step) * dt); }
-  std::pair<dem::Particles, std::int64_t> read_dump(const fs::path& f) const {
-    const io::DumpFrame fr = io::read_liggghts_dump(f, -1, dt);
-    return std::make_pair(to_particles(fr.frame, density), fr.timestep);
-  }
-};
-
-struct EndState {
-  dem::Particles particles;
-  std::int64_t step = 0;
+  DumpState read_dump(const fs::path& f) const { return read_dump_state(f, dt, density); }
 };
 
 TiltFrame frame_of(const dem::Particles& p, double time) {
@@ -58,12 +50,12 @@ TiltFrame frame_of(const dem::Particles& p, double time) {
 }
 
 // Phases: the log's markers and each phase's end dump; the frame at the tilt's start (the end of the
-// phase before it) and its particles (for the first surface profile).
-EndState read_phases(TiltOutcome& out, TiltRunRecord& rec, dem::Particles& at_tilt_start, const RunLog& lg,
+// phase before it) and its particles (for the first surface profile). Returns the run's end state.
+DumpState read_phases(TiltOutcome& out, TiltRunRecord& rec, dem::Particles& at_tilt_start, const RunLog& lg,
                      const TiltDeck& deck, const fs::path& deck_dir, const TiltReadBack& rb, int tilt_index) {
   const Experiment& e = out.experiment.base;
   PhasePoint prev;  // the empty box at t = 0
-  EndState end;
+  DumpState end;
   for (std::size_t i = 0; i < e.phases.size(); ++i) {
     const PhaseSpec& ph = e.phases[i];
     const LogPhase& lp = lg.phases[i];
@@ -102,9 +94,7 @@ void read_time_series(TiltOutcome& out, const RunLog& lg, const TiltDeck& deck, 
     const double t = double(step) * rb.dt;
     const bool tilting = before && step > rb.tilt_step;
     const analysis::HoldPose pose = rb.pose_at_step(step);
-    std::string phase = e.phases.front().name;
-    for (std::size_t i = 0; i < lg.phases.size(); ++i)
-      if (step > lg.phases[i].start_step) phase = e.phases[i].name;
+    const std::string phase = phase_at_step(lg, e, step);
     out.series.push_back(tilt_sample(p, t, point_of(p, t).kinetic_energy, rb.motion, pose, phase, sampler,
                                      tilting ? displaced : inactive));
     if (tilting && tilt_profile_due(x, out.profiles.size(), pose.angle))
@@ -139,25 +129,6 @@ std::string notes_text(const TiltOutcome& out, int np, const std::vector<std::st
   os << "\nSo a grain-for-grain identical bed is not expected: the two engines' slide angles at one seed each\n"
      << "are two samples, and their difference is no equivalence test.\n";
   return os.str();
-}
-
-// The run folder: the snapshot dumps as the same HDF5/XDMF series as our engine's, the dumps
-// removed, and the deck and log kept (named in the summary's files) or removed.
-std::unique_ptr<SnapshotSeries> tidy_run_folder(const RunFolder& folder, TiltRunRecord& rec, const fs::path& deck_dir,
-                                                const TiltReadBack& rb, bool snapshots, bool keep_deck) {
-  std::unique_ptr<SnapshotSeries> series;
-  if (snapshots) {
-    series = std::make_unique<SnapshotSeries>(folder.dir());
-    append_dump_frames(*series, deck_dir / "snapshots", rb.dt, rb.density);
-  }
-  std::error_code ec;
-  fs::remove_all(deck_dir / "snapshots", ec);
-  fs::remove_all(deck_dir / "samples", ec);
-  if (keep_deck)
-    rec.extra_files = {{"liggghts_deck", "liggghts/in.cargoslip"}, {"liggghts_log", "liggghts/log.liggghts"}};
-  else
-    fs::remove_all(deck_dir, ec);
-  return series;
 }
 
 }  // namespace
@@ -206,22 +177,17 @@ TiltOutcome run_tilt_liggghts(const TiltExperiment& e0, const RigOverrides& o, c
   out.experiment = with_overrides(e0, o);
   const TiltExperiment& x = out.experiment;
   const Experiment& e = x.base;
-  const Tools tools = find_tools();
-  Progress progress(!opt.quiet);
-
-  RunPlace place;
-  open_run_place(place, opt.out_dir, e, e0.base.source);
-  std::optional<RunFolder>& folder = place.folder;
-  const fs::path& deck_dir = place.deck_dir;
-  TiltDeckOptions dopt = deck_opt;
-  dopt.snapshots = deck_opt.snapshots && folder && opt.snapshots;
-  dopt.samples = true;
+  LiggghtsRun liggghts(opt.quiet, opt.out_dir, e, e0.base.source);
+  std::optional<RunFolder>& folder = liggghts.place.folder;
+  const fs::path& deck_dir = liggghts.place.deck_dir;
+  const TiltDeckOptions dopt = liggghts.read_back_options(deck_opt, opt.snapshots);
   const TiltDeck deck = write_tilt_deck(x, deck_dir, dopt);
   const double dt = e.numerics.dt;
   const Scenario sc = build_tilt_scenario(x, 1, std::make_shared<double>(std::numeric_limits<double>::infinity()));
 
   std::string log_text;
-  const RunLog lg = run_deck(tools, eng.np, place, deck.input, progress, "tilt run", e.phases.size(), &log_text);
+  const RunLog lg = run_deck(liggghts.tools, eng.np, liggghts.place, deck.input, liggghts.progress, "tilt run",
+                             e.phases.size(), &log_text);
 
   // The tilt as the deck made it: whole steps at deck.rate from the tilt phase's first step.
   TiltReadBack rb{x, 0, dt, e.particle.density};
@@ -232,7 +198,7 @@ TiltOutcome run_tilt_liggghts(const TiltExperiment& e0, const RigOverrides& o, c
   TiltRunRecord rec;
   rec.tilt_start = tilt_index > 0 ? double(rb.tilt_step) * dt : std::numeric_limits<double>::infinity();
   dem::Particles at_tilt_start;
-  const EndState end = read_phases(out, rec, at_tilt_start, lg, deck, deck_dir, rb, tilt_index);
+  const DumpState end = read_phases(out, rec, at_tilt_start, lg, deck, deck_dir, rb, tilt_index);
   const auto struck = log_markers(log_text, "CS_STRUCK");
   out.struck_off = struck.empty() ? 0 : static_cast<std::size_t>(std::llround(struck.back().second));
   if (out.struck_off == 0 && out.status == "ok") out.status = "box_not_full";
@@ -250,7 +216,8 @@ TiltOutcome run_tilt_liggghts(const TiltExperiment& e0, const RigOverrides& o, c
   rec.notes = notes_text(out, eng.np, differences);
 
   std::unique_ptr<SnapshotSeries> series;
-  if (folder) series = tidy_run_folder(*folder, rec, deck_dir, rb, dopt.snapshots, eng.keep_deck);
+  if (folder)
+    series = tidy_run_folder(*folder, rec.extra_files, deck_dir, dt, rb.density, dopt.snapshots, eng.keep_deck);
   finish_tilt_run(out, rec, opt, folder ? &*folder : nullptr, std::move(series), t0);
   return out;
 }
