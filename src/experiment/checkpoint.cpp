@@ -1,4 +1,4 @@
-// cargoslip experiment: checkpoints shared by the rig and hold runs (see checkpoint.h).
+// cargoslip experiment: checkpoints shared by the rig, hold and tilt runs (see checkpoint.h).
 #include "experiment/checkpoint.h"
 
 #include <cmath>
@@ -8,6 +8,7 @@
 #include "common/files.h"
 #include "common/hash.h"
 #include "experiment/experiment.h"
+#include "experiment/insertion.h"
 #include "experiment/sequence.h"
 #include "experiment/run_files.h"
 
@@ -124,6 +125,84 @@ nlohmann::json CheckpointSchedule::summary() const {
   return {{"written", written_},
           {"every_s", every_ ? nlohmann::json(*every_) : nlohmann::json(nullptr)},
           {"resumes", resumes_}};
+}
+
+nlohmann::json sequence_state_head(const PhaseProgress& pr, const std::vector<ResumeInput>& inputs,
+                                   const std::vector<PhaseRecord>& done, const BoxInserter& feed) {
+  nlohmann::json c;
+  c["inputs"] = resume_inputs_json(inputs);
+  c["phase"] = pr.to_json();
+  c["phases_done"] = nlohmann::json::array();
+  for (const auto& r : done) c["phases_done"].push_back(r.to_json());
+  c["feed"] = feed.state();
+  return c;
+}
+
+void read_sequence_state_head(const nlohmann::json& c, const std::string& where,
+                              const std::vector<ResumeInput>& inputs, std::optional<PhaseProgress>& at,
+                              std::vector<PhaseRecord>& done) {
+  check_resume_inputs(where, c.at("inputs"), inputs);
+  at = PhaseProgress::from_json(c.at("phase"));
+  for (const auto& r : c.at("phases_done")) done.push_back(PhaseRecord::from_json(r));
+}
+
+void read_sequence_state_tail(const nlohmann::json& c, CheckpointSchedule& schedule) {
+  c.at("feed").at("inserted").get<std::size_t>();
+  c.at("snapshot_frames").get<std::size_t>();
+  schedule.resume_from(c);
+}
+
+std::vector<double> flat_positions(const std::vector<dem::Vec3>& x) {
+  std::vector<double> v;
+  v.reserve(3 * x.size());
+  for (const auto& p : x) v.insert(v.end(), {p.x(), p.y(), p.z()});
+  return v;
+}
+
+std::vector<dem::Vec3> positions_from_flat(const std::vector<double>& x) {
+  std::vector<dem::Vec3> v(x.size() / 3);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = dem::Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  return v;
+}
+
+void restore_feed(BoxInserter& feed, const CheckpointFile& ckpt) {
+  try {
+    feed.restore(ckpt.seq.at("feed"));
+  } catch (const std::exception& x) {
+    throw InputError("--resume " + ckpt.where + ": the feed's state cannot be read (" + x.what() + ")");
+  }
+}
+
+void open_run_folder(std::optional<RunFolder>& folder, const std::optional<fs::path>& out_dir, bool resume) {
+  if (out_dir) folder.emplace(*out_dir, resume ? RunFolder::Start::Continue : RunFolder::Start::Fresh);
+}
+
+std::function<void(const PhaseProgress&)> checkpoint_hook(CheckpointSchedule& schedule,
+                                                          std::optional<RunFolder>& folder,
+                                                          const std::optional<fs::path>& out_dir,
+                                                          const dem::Simulation& sim,
+                                                          std::function<nlohmann::json(const PhaseProgress&)> state,
+                                                          std::function<void()> after) {
+  if (!folder || !schedule.enabled()) return {};
+  return [&schedule, &folder, out = *out_dir, &sim, state = std::move(state),
+          after = std::move(after)](const PhaseProgress& pr) {
+    if (!schedule.due()) return;
+    nlohmann::json c = state(pr);
+    schedule.write(*folder, out, sim.save_state(), std::move(c), after);
+  };
+}
+
+void remove_checkpoint(const std::optional<RunFolder>& folder, const std::optional<fs::path>& out_dir) {
+  if (!folder) return;
+  std::error_code ec;
+  fs::remove(checkpoint_path(*out_dir), ec);
+}
+
+std::unique_ptr<SnapshotSeries> open_snapshot_series(const std::optional<RunFolder>& folder, bool snapshots,
+                                                     const std::optional<CheckpointFile>& ckpt) {
+  if (!folder || !snapshots) return nullptr;
+  if (ckpt) return std::make_unique<SnapshotSeries>(folder->dir(), ckpt->seq.at("snapshot_frames").get<std::size_t>());
+  return std::make_unique<SnapshotSeries>(folder->dir());
 }
 
 std::vector<ResumeInput> experiment_resume_inputs(const Experiment& e, const std::string& as_run) {

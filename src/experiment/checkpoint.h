@@ -1,4 +1,4 @@
-// cargoslip experiment: what the runs that checkpoint (the rig, the hold) share. A checkpoint is
+// cargoslip experiment: what the runs that checkpoint (the rig, the hold, the tilt) share. A checkpoint is
 // <out>.partial/checkpoint.h5: the engine state with its contact histories (io/state_file.h) and,
 // beside it, the run's own sequence state as JSON (the phase's progress, the feed's generator, the
 // measurements so far). Here: where it lives, the checks of the options, reading one back (every
@@ -10,6 +10,7 @@
 #include <ctime>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/error.h"
+#include "common/files.h"
 #include "dem/simulation.h"
 
 namespace cs {
@@ -24,6 +26,11 @@ class RunFolder;
 }
 
 namespace cs::experiment {
+
+class BoxInserter;
+class SnapshotSeries;
+struct PhaseProgress;
+struct PhaseRecord;
 
 /// The checkpoint file of a run folder (in its partial folder while the run is unfinished).
 std::filesystem::path checkpoint_path(const std::filesystem::path& out_dir);
@@ -75,6 +82,45 @@ std::vector<ResumeInput> experiment_resume_inputs(const Experiment& e, const std
 /// InputError naming the first input that differs, with the checkpoint's value and this run's
 /// (also an input this run has that the checkpoint lacks).
 void check_resume_inputs(const std::string& where, const nlohmann::json& saved, const std::vector<ResumeInput>& now);
+
+// ---------------------------------------------------------------- what the hold and the tilt share
+class CheckpointSchedule;
+/// The fields every hold or tilt checkpoint's sequence state starts with: the inputs, the phase's
+/// progress, the phases done and the feed's state.
+nlohmann::json sequence_state_head(const PhaseProgress& pr, const std::vector<ResumeInput>& inputs,
+                                   const std::vector<PhaseRecord>& done, const BoxInserter& feed);
+/// Those fields read back (inside read_checkpoint_fields): the inputs checked against this run's,
+/// the phase's progress, the phases done appended to `done`.
+void read_sequence_state_head(const nlohmann::json& c, const std::string& where,
+                              const std::vector<ResumeInput>& inputs, std::optional<PhaseProgress>& at,
+                              std::vector<PhaseRecord>& done);
+/// The fields read later there (the feed's count, the snapshot frames), and the schedule resumed.
+void read_sequence_state_tail(const nlohmann::json& c, CheckpointSchedule& schedule);
+/// A frame's positions as a checkpoint keeps them: x, y, z of each, in one array.
+std::vector<double> flat_positions(const std::vector<dem::Vec3>& x);
+/// The positions back from such an array (three numbers each).
+std::vector<dem::Vec3> positions_from_flat(const std::vector<double>& x);
+/// A resumed run's feed as the checkpoint left it (InputError naming the file if its state cannot
+/// be read).
+void restore_feed(BoxInserter& feed, const CheckpointFile& ckpt);
+/// The run folder of a run (none without out_dir); a resumed run continues its partial folder.
+void open_run_folder(std::optional<RunFolder>& folder, const std::optional<std::filesystem::path>& out_dir,
+                     bool resume);
+/// The sequence's checkpoint hook (none without a folder or without checkpoints): whenever the
+/// schedule is due, `state` (the run's sequence state) written with the engine's state to out_dir's
+/// checkpoint, then `after` (if any) called.
+std::function<void(const PhaseProgress&)> checkpoint_hook(CheckpointSchedule& schedule,
+                                                          std::optional<RunFolder>& folder,
+                                                          const std::optional<std::filesystem::path>& out_dir,
+                                                          const dem::Simulation& sim,
+                                                          std::function<nlohmann::json(const PhaseProgress&)> state,
+                                                          std::function<void()> after);
+/// A finished run's checkpoint removed from its folder (it needs none).
+void remove_checkpoint(const std::optional<RunFolder>& folder, const std::optional<std::filesystem::path>& out_dir);
+/// The run's snapshot series in its run folder (none without a folder or without snapshots); a
+/// resumed run's continues after the checkpoint's frames.
+std::unique_ptr<SnapshotSeries> open_snapshot_series(const std::optional<RunFolder>& folder, bool snapshots,
+                                                     const std::optional<CheckpointFile>& ckpt);
 
 
 

@@ -3,8 +3,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -71,12 +69,6 @@ HoldFrame grab(const dem::Simulation& sim, const HoldPose& pose) { return hold_f
 
 nlohmann::json vec_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
-std::string csv_number(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
-
 }  // namespace
 
 HoldPose hold_pose(const HoldExperiment& h, double tau) {
@@ -112,10 +104,8 @@ double number_or_nan(const nlohmann::json& v) {
 }
 
 nlohmann::json frame_json(const HoldFrame& f) {
-  std::vector<double> x;
-  x.reserve(3 * f.x.size());
-  for (const auto& p : f.x) x.insert(x.end(), {p.x(), p.y(), p.z()});
-  return {{"time", f.time}, {"angle", f.pose.angle}, {"rate", f.pose.rate}, {"id", f.id}, {"x", x}, {"mass", f.mass}};
+  return {{"time", f.time}, {"angle", f.pose.angle}, {"rate", f.pose.rate},
+          {"id", f.id},     {"x", flat_positions(f.x)}, {"mass", f.mass}};
 }
 
 HoldFrame frame_from_json(const nlohmann::json& j, const HoldExperiment& h, const std::string& where) {
@@ -129,8 +119,7 @@ HoldFrame frame_from_json(const nlohmann::json& j, const HoldExperiment& h, cons
   f.mass = j.at("mass").get<std::vector<double>>();
   if (x.size() != 3 * f.id.size() || f.mass.size() != f.id.size())
     throw InputError("--resume " + where + ": a saved frame's arrays differ in length");
-  f.x.resize(f.id.size());
-  for (std::size_t i = 0; i < f.x.size(); ++i) f.x[i] = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  f.x = positions_from_flat(x);
   return f;
 }
 
@@ -177,10 +166,8 @@ void read_hold_checkpoint(HoldStart& s, HoldOutcome& out, CheckpointSchedule& sc
   const nlohmann::json& c = s.ckpt->seq;
   const std::string& where = s.ckpt->where;
   read_checkpoint_fields(where, [&] {
-    check_resume_inputs(where, c.at("inputs"), inputs);
-    s.at = PhaseProgress::from_json(c.at("phase"));
+    read_sequence_state_head(c, where, inputs, s.at, out.phases);
     s.first = s.at->index;
-    for (const auto& r : c.at("phases_done")) out.phases.push_back(PhaseRecord::from_json(r));
     for (const auto& r : c.at("series")) out.series.push_back(sample_from_json(r));
     if (!c.at("roll_start_s").is_null()) s.roll_start = c.at("roll_start_s").get<double>();
     out.roll_start = c.at("roll_start").get<double>();
@@ -189,9 +176,7 @@ void read_hold_checkpoint(HoldStart& s, HoldOutcome& out, CheckpointSchedule& sc
     s.spout_bottom = c.at("spout_bottom_m").get<double>();
     if (!c.at("before").is_null()) s.before = frame_from_json(c.at("before"), h, where);
     if (!c.at("at_max_roll").is_null()) s.at_max_roll = frame_from_json(c.at("at_max_roll"), h, where);
-    c.at("feed").at("inserted").get<std::size_t>();
-    c.at("snapshot_frames").get<std::size_t>();
-    schedule.resume_from(c);
+    read_sequence_state_tail(c, schedule);
   });
   if (s.at->index >= e.phases.size())
     throw InputError("--resume " + where + ": the checkpoint's phase is not in phases.sequence");
@@ -223,11 +208,7 @@ void follow_the_pile(BoxInserter& feed, const HoldExperiment& h, double& spout_b
 void restore_from_checkpoint(dem::Simulation& sim, BoxInserter& feed, analysis::SlipMonitor& monitor,
                              const CheckpointFile& ckpt, const std::vector<HoldSample>& series) {
   sim.load_state(ckpt.state);
-  try {
-    feed.restore(ckpt.seq.at("feed"));
-  } catch (const std::exception& x) {
-    throw InputError("--resume " + ckpt.where + ": the feed's state cannot be read (" + x.what() + ")");
-  }
+  restore_feed(feed, ckpt);
   // The slip monitor's samples are the time series' (one per at-rest check).
   std::vector<double> t, a;
   std::array<std::vector<double>, 3> m;
@@ -239,15 +220,6 @@ void restore_from_checkpoint(dem::Simulation& sim, BoxInserter& feed, analysis::
     m[2].push_back(r.slipped_mass_double);
   }
   monitor.restore(std::move(t), std::move(a), std::move(m));
-}
-
-// RUN/experiment.toml: the experiment as run, its header naming the source and the material.
-void write_experiment_as_run(const RunFolder& folder, const Experiment& e, const HoldExperiment& e0) {
-  std::ostringstream hdr;
-  hdr << "experiment as run by cargoslip " << version() << " (from " << e0.base.source.string() << ")\n"
-      << "material: mu_s = " << e.particle_material.friction << ", mu_r = " << e.particle_material.rolling_friction
-      << ", seed = " << e.seed;
-  write_file_atomic(folder.dir() / "experiment.toml", to_toml(e, hdr.str()));
 }
 
 // The progress line's time left is the whole run's: the phases weighted by their projected
@@ -288,12 +260,7 @@ nlohmann::json hold_checkpoint(const PhaseProgress& pr, const std::vector<Resume
                                const HoldOutcome& out, const BoxInserter& feed, double spout_bottom,
                                double roll_start, const std::optional<HoldFrame>& before,
                                const std::optional<HoldFrame>& at_max_roll, std::size_t snapshot_frames) {
-  nlohmann::json c;
-  c["inputs"] = resume_inputs_json(inputs);
-  c["phase"] = pr.to_json();
-  c["phases_done"] = nlohmann::json::array();
-  for (const auto& r : out.phases) c["phases_done"].push_back(r.to_json());
-  c["feed"] = feed.state();
+  nlohmann::json c = sequence_state_head(pr, inputs, out.phases, feed);
   c["spout_bottom_m"] = spout_bottom;
   c["roll_start_s"] = std::isfinite(roll_start) ? nlohmann::json(roll_start) : nlohmann::json(nullptr);
   c["roll_start"] = out.roll_start;
@@ -347,7 +314,7 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
   std::optional<HoldFrame>& at_max_roll = start.at_max_roll;
 
   std::optional<RunFolder> folder;
-  if (opt.out_dir) folder.emplace(*opt.out_dir, opt.resume ? RunFolder::Start::Continue : RunFolder::Start::Fresh);
+  open_run_folder(folder, opt.out_dir, opt.resume);
 
   // The walls' motion is a function of the absolute time and the roll's start: restored before
   // the engine state.
@@ -362,12 +329,8 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
   analysis::SlipMonitor monitor(hold_slip_rule(h));
   if (start.ckpt) restore_from_checkpoint(sim, feed, monitor, *start.ckpt, out.series);
 
-  if (folder) write_experiment_as_run(*folder, e, e0);
-  std::unique_ptr<SnapshotSeries> series;
-  if (folder && opt.snapshots)
-    series = start.ckpt ? std::make_unique<SnapshotSeries>(folder->dir(),
-                                                           start.ckpt->seq.at("snapshot_frames").get<std::size_t>())
-                        : std::make_unique<SnapshotSeries>(folder->dir());
+  if (folder) write_experiment_as_run(*folder, e, e0.base.source);
+  std::unique_ptr<SnapshotSeries> series = open_snapshot_series(folder, opt.snapshots, start.ckpt);
 
   std::string phase_name;
   analysis::DisplacementMonitor displaced;  // the rule-free curve, from the roll's start
@@ -381,14 +344,10 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
     out.series.push_back(take_sample(s, pose, phase_name, monitor, displaced, spout_bottom));
     if (!at_max_roll && s.time() - *roll_start >= h.roll.out_time - 1e-9) at_max_roll = grab(s, pose);
   };
-  if (folder && schedule.enabled()) {
-    hooks.checkpoint = [&](const PhaseProgress& pr) {
-      if (!schedule.due()) return;
-      nlohmann::json c = hold_checkpoint(pr, inputs, out, feed, spout_bottom, *roll_start, before, at_max_roll,
-                                         series ? series->frames() : 0);
-      schedule.write(*folder, *opt.out_dir, sim.save_state(), std::move(c), opt.after_checkpoint);
-    };
-  }
+  hooks.checkpoint = checkpoint_hook(schedule, folder, opt.out_dir, sim, [&](const PhaseProgress& pr) {
+    return hold_checkpoint(pr, inputs, out, feed, spout_bottom, *roll_start, before, at_max_roll,
+                           series ? series->frames() : 0);
+  }, opt.after_checkpoint);
 
   for (std::size_t i = first; i < e.phases.size(); ++i) {
     const PhaseSpec& ph = e.phases[i];
@@ -407,10 +366,7 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
   }
   HoldRunRecord rec = run_record(start, sc, pose_at(sim.time()), feed, spout_bottom, schedule);
   if (opt.keep_final_state) out.final_state = sim.save_state();
-  if (folder) {
-    std::error_code ec;
-    fs::remove(checkpoint_path(*opt.out_dir), ec);  // the finished run needs none
-  }
+  remove_checkpoint(folder, opt.out_dir);
   finish_hold_run(out, monitor, rec, opt, folder ? &*folder : nullptr, std::move(series), schedule.run_start());
   return out;
 }
@@ -679,16 +635,6 @@ std::string hold_section_csv(const geometry::HoldDimensions& g) {
   return os.str();
 }
 
-// scripts/plot_hold.py on the run folder (a failure is a warning: the CSV files are there).
-void plot_hold(nlohmann::json& j, const fs::path& d) {
-  const std::string cmd = "/usr/bin/python3 '" + (fs::path(scripts_dir()) / "plot_hold.py").string() + "' '" +
-                          d.string() + "' 1>&2";
-  if (std::system(cmd.c_str()) != 0)
-    std::fprintf(stderr, "warning: plotting failed (%s): the CSV files are there\n", cmd.c_str());
-  else
-    j["files"]["plots"] = {"roll_slip.png", "section.png"};
-}
-
 // The run folder's files (timeseries.csv, section.csv, hold_section.csv, final.h5, the closed
 // snapshot series, summary.json, the plots), then the folder committed.
 void write_hold_files(RunFolder& folder, HoldOutcome& out, const HoldRunRecord& rec,
@@ -701,21 +647,8 @@ void write_hold_files(RunFolder& folder, HoldOutcome& out, const HoldRunRecord& 
   write_frame_file(d / "final.h5", *rec.final_particles, rec.after.time);
   j["files"] = {{"experiment", "experiment.toml"}, {"summary", "summary.json"}, {"timeseries", "timeseries.csv"},
                 {"section", "section.csv"},       {"hold_section", "hold_section.csv"}, {"final", "final.h5"}};
-  if (rec.extra_files.is_object())
-    for (auto it = rec.extra_files.begin(); it != rec.extra_files.end(); ++it) j["files"][it.key()] = it.value();
-  if (series) {
-    j["files"]["snapshots"] = "snapshots.h5";
-    j["files"]["xdmf"] = "snapshots.xdmf";
-    j["snapshot_frames"] = series->frames();
-    series.reset();
-  }
-  write_file_atomic(d / "summary.json", j.dump(2) + "\n");
-  if (plots) {
-    plot_hold(j, d);
-    write_file_atomic(d / "summary.json", j.dump(2) + "\n");
-  }
-  folder.commit();
-  out.run_folder = folder.final_path();
+  out.run_folder = close_run_folder(folder, j, rec.extra_files, std::move(series), plots, "plot_hold.py",
+                                    {"roll_slip.png", "section.png"});
 }
 
 }  // namespace

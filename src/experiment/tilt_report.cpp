@@ -2,8 +2,6 @@
 #include "experiment/tilt_report.h"
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <sstream>
 
@@ -24,11 +22,6 @@ analysis::SlipRule tilt_slide_rule(const TiltExperiment& x, double content_mass)
 
 namespace {
 
-std::string csv_number(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
 // The slide detector over the series: the monitor's samples are the time series' rows.
@@ -226,16 +219,6 @@ std::string profile_csv(const std::vector<TiltProfileSample>& profiles) {
   return os.str();
 }
 
-// scripts/plot_tilt.py on the run folder (a failure is a warning: the CSV files are there).
-void plot_tilt(nlohmann::json& j, const fs::path& d) {
-  const std::string cmd = "/usr/bin/python3 '" + (fs::path(scripts_dir()) / "plot_tilt.py").string() + "' '" +
-                          d.string() + "' 1>&2";
-  if (std::system(cmd.c_str()) != 0)
-    std::fprintf(stderr, "warning: plotting failed (%s): the CSV files are there\n", cmd.c_str());
-  else
-    j["files"]["plots"] = {"tilt_slide.png", "surface_profile.png"};
-}
-
 void write_tilt_files(RunFolder& folder, TiltOutcome& out, const TiltRunRecord& rec,
                       std::unique_ptr<SnapshotSeries> series, bool plots) {
   const fs::path d = folder.dir();
@@ -245,25 +228,12 @@ void write_tilt_files(RunFolder& folder, TiltOutcome& out, const TiltRunRecord& 
   write_frame_file(d / "final.h5", *rec.final_particles, rec.final_time);
   j["files"] = {{"experiment", "experiment.toml"}, {"summary", "summary.json"}, {"timeseries", "timeseries.csv"},
                 {"surface_profile", "surface_profile.csv"}, {"final", "final.h5"}};
-  if (rec.extra_files.is_object())
-    for (auto it = rec.extra_files.begin(); it != rec.extra_files.end(); ++it) j["files"][it.key()] = it.value();
   if (!rec.notes.empty()) {
     write_file_atomic(d / "README.md", rec.notes);
     j["files"]["notes"] = "README.md";
   }
-  if (series) {
-    j["files"]["snapshots"] = "snapshots.h5";
-    j["files"]["xdmf"] = "snapshots.xdmf";
-    j["snapshot_frames"] = series->frames();
-    series.reset();
-  }
-  write_file_atomic(d / "summary.json", j.dump(2) + "\n");
-  if (plots) {
-    plot_tilt(j, d);
-    write_file_atomic(d / "summary.json", j.dump(2) + "\n");
-  }
-  folder.commit();
-  out.run_folder = folder.final_path();
+  out.run_folder = close_run_folder(folder, j, rec.extra_files, std::move(series), plots, "plot_tilt.py",
+                                    {"tilt_slide.png", "surface_profile.png"});
 }
 
 }  // namespace

@@ -2,7 +2,6 @@
 #include "experiment/tilt_run.h"
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -180,10 +179,8 @@ TiltProfileSample profile_from_json(const nlohmann::json& j) {
 }
 
 nlohmann::json frame_json(const TiltFrame& f) {
-  std::vector<double> x;
-  x.reserve(3 * f.x.size());
-  for (const auto& p : f.x) x.insert(x.end(), {p.x(), p.y(), p.z()});
-  return {{"time", f.time}, {"kinetic_energy", f.kinetic_energy}, {"id", f.id}, {"x", x}, {"mass", f.mass}};
+  return {{"time", f.time}, {"kinetic_energy", f.kinetic_energy}, {"id", f.id}, {"x", flat_positions(f.x)},
+          {"mass", f.mass}};
 }
 
 TiltFrame frame_from_json(const nlohmann::json& j, const std::string& where) {
@@ -195,8 +192,7 @@ TiltFrame frame_from_json(const nlohmann::json& j, const std::string& where) {
   f.mass = j.at("mass").get<std::vector<double>>();
   if (x.size() != 3 * f.id.size() || f.mass.size() != f.id.size())
     throw InputError("--resume " + where + ": the saved frame's arrays differ in length");
-  f.x.resize(f.id.size());
-  for (std::size_t i = 0; i < f.x.size(); ++i) f.x[i] = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  f.x = positions_from_flat(x);
   return f;
 }
 
@@ -222,12 +218,7 @@ struct TiltState {
 nlohmann::json tilt_checkpoint(const PhaseProgress& pr, const std::vector<ResumeInput>& inputs, const TiltState& st,
                                const BoxInserter& feed, std::size_t snapshot_frames) {
   const TiltOutcome& out = st.out;
-  nlohmann::json c;
-  c["inputs"] = resume_inputs_json(inputs);
-  c["phase"] = pr.to_json();
-  c["phases_done"] = nlohmann::json::array();
-  for (const auto& r : out.phases) c["phases_done"].push_back(r.to_json());
-  c["feed"] = feed.state();
+  nlohmann::json c = sequence_state_head(pr, inputs, out.phases, feed);
   c["region_bottom_m"] = st.region_bottom;
   c["tilt_start_s"] = std::isfinite(*st.tilt_start) ? nlohmann::json(*st.tilt_start) : nlohmann::json(nullptr);
   c["status"] = out.status;
@@ -249,10 +240,8 @@ void read_tilt_checkpoint(TiltStart& s, TiltOutcome& out, CheckpointSchedule& sc
   const nlohmann::json& c = s.ckpt->seq;
   const std::string& where = s.ckpt->where;
   read_checkpoint_fields(where, [&] {
-    check_resume_inputs(where, c.at("inputs"), inputs);
-    s.at = PhaseProgress::from_json(c.at("phase"));
+    read_sequence_state_head(c, where, inputs, s.at, out.phases);
     s.first = s.at->index;
-    for (const auto& r : c.at("phases_done")) out.phases.push_back(PhaseRecord::from_json(r));
     for (const auto& r : c.at("series")) out.series.push_back(sample_from_json(r));
     for (const auto& p : c.at("profiles")) out.profiles.push_back(profile_from_json(p));
     if (!c.at("tilt_start_s").is_null()) s.tilt_start = c.at("tilt_start_s").get<double>();
@@ -260,21 +249,10 @@ void read_tilt_checkpoint(TiltStart& s, TiltOutcome& out, CheckpointSchedule& sc
     out.struck_off = c.at("struck_off").get<std::size_t>();
     s.region_bottom = c.at("region_bottom_m").get<double>();
     if (!c.at("before").is_null()) s.before = frame_from_json(c.at("before"), where);
-    c.at("feed").at("inserted").get<std::size_t>();
-    c.at("snapshot_frames").get<std::size_t>();
-    schedule.resume_from(c);
+    read_sequence_state_tail(c, schedule);
   });
   if (s.at->index >= x.base.phases.size())
     throw InputError("--resume " + where + ": the checkpoint's phase is not in phases.sequence");
-}
-
-// RUN/experiment.toml: the experiment as run, its header naming the source and the material.
-void write_experiment_as_run(const RunFolder& folder, const Experiment& e, const TiltExperiment& e0) {
-  std::ostringstream hdr;
-  hdr << "experiment as run by cargoslip " << version() << " (from " << e0.base.source.string() << ")\n"
-      << "material: mu_s = " << e.particle_material.friction << ", mu_r = " << e.particle_material.rolling_friction
-      << ", seed = " << e.seed;
-  write_file_atomic(folder.dir() / "experiment.toml", to_toml(e, hdr.str()));
 }
 
 }  // namespace
@@ -285,11 +263,7 @@ namespace {
 // A resumed run's engine and feed as the checkpoint left them.
 void restore_from_checkpoint(dem::Simulation& sim, BoxInserter& feed, const CheckpointFile& ckpt) {
   sim.load_state(ckpt.state);
-  try {
-    feed.restore(ckpt.seq.at("feed"));
-  } catch (const std::exception& e) {
-    throw InputError("--resume " + ckpt.where + ": the feed's state cannot be read (" + e.what() + ")");
-  }
+  restore_feed(feed, ckpt);
 }
 
 // The progress line's time left is the whole run's: each phase weighed by its particle-steps at
@@ -344,7 +318,7 @@ TiltOutcome run_tilt(const TiltExperiment& e0, const RigOverrides& o, const Tilt
   start.region_bottom = x.fill.clearance;
   if (opt.resume) read_tilt_checkpoint(start, out, schedule, inputs, x, *opt.out_dir);
   std::optional<RunFolder> folder;
-  if (opt.out_dir) folder.emplace(*opt.out_dir, opt.resume ? RunFolder::Start::Continue : RunFolder::Start::Fresh);
+  open_run_folder(folder, opt.out_dir, opt.resume);
 
   // The walls' motion reads the tilt's start: restored before the engine state.
   auto tilt_start = std::make_shared<double>(start.tilt_start);
@@ -359,23 +333,17 @@ TiltOutcome run_tilt(const TiltExperiment& e0, const RigOverrides& o, const Tilt
   analysis::DisplacementMonitor displaced;
   if (st.before) displaced = analysis::DisplacementMonitor(st.before->id, st.before->x, tilt_pose(x, 0), x.slide.moved_distance);
 
-  if (folder) write_experiment_as_run(*folder, e, e0);
-  std::unique_ptr<SnapshotSeries> series;
-  if (folder && opt.snapshots)
-    series = start.ckpt ? std::make_unique<SnapshotSeries>(folder->dir(), start.ckpt->seq.at("snapshot_frames").get<std::size_t>())
-                        : std::make_unique<SnapshotSeries>(folder->dir());
+  if (folder) write_experiment_as_run(*folder, e, e0.base.source);
+  std::unique_ptr<SnapshotSeries> series = open_snapshot_series(folder, opt.snapshots, start.ckpt);
   std::string phase_name;
   SequenceRunner runner(e, sc, &feed, progress);
   weigh_phases(runner, x);
   SequenceHooks hooks;
   if (series) hooks.snapshot = [&](const dem::Simulation& s) { series->write(s.particles(), s.time()); };
   hooks.check = [&](const dem::Simulation& s) { on_check(s, x, st, phase_name, sampler, displaced); };
-  if (folder && schedule.enabled())
-    hooks.checkpoint = [&](const PhaseProgress& pr) {
-      if (!schedule.due()) return;
-      nlohmann::json c = tilt_checkpoint(pr, inputs, st, feed, series ? series->frames() : 0);
-      schedule.write(*folder, *opt.out_dir, sim.save_state(), std::move(c), opt.after_checkpoint);
-    };
+  hooks.checkpoint = checkpoint_hook(schedule, folder, opt.out_dir, sim, [&](const PhaseProgress& pr) {
+    return tilt_checkpoint(pr, inputs, st, feed, series ? series->frames() : 0);
+  }, opt.after_checkpoint);
 
   for (std::size_t i = start.first; i < e.phases.size(); ++i) {
     const PhaseSpec& ph = e.phases[i];
@@ -387,10 +355,7 @@ TiltOutcome run_tilt(const TiltExperiment& e0, const RigOverrides& o, const Tilt
     out.phases.push_back(rec);
   }
   if (opt.keep_final_state) out.final_state = sim.save_state();
-  if (folder) {
-    std::error_code ec;
-    fs::remove(checkpoint_path(*opt.out_dir), ec);  // the finished run needs none
-  }
+  remove_checkpoint(folder, opt.out_dir);
   TiltRunRecord rec{st.before, &sim.particles(), sim.time(), static_cast<std::int64_t>(feed.inserted()),
                     static_cast<std::int64_t>(sim.lost()), sc.time_step, schedule.summary(), *tilt_start};
   finish_tilt_run(out, rec, opt, folder ? &*folder : nullptr, std::move(series), schedule.run_start());
