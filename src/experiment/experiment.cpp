@@ -1,6 +1,7 @@
 // cargoslip experiment: reading and checking experiment files (see experiment.h).
 #include "experiment/experiment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -24,19 +25,39 @@ int Experiment::phase_index(const std::string& n) const {
   return -1;
 }
 
-static std::string fmt(const Vec3& v) {
-  std::ostringstream os;
-  os << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
-  return os.str();
+
+void read_file_head(TableReader& root, Experiment& e, const std::string& kind, const std::string& kind_rule) {
+  e.schema = root.integer("schema");
+  require(e.schema == kSchemaVersion, "schema", e.schema, "this cargoslip reads schema " + std::to_string(kSchemaVersion));
+  e.kind = root.string("kind");
+  require(e.kind == kind, "kind", "\"" + e.kind + "\"", kind_rule);
+  e.name = root.string("name");
+  require(!e.name.empty(), "name", "\"\"", "must not be empty");
+  e.description = root.string_or("description", "");
 }
 
-static void positive(double v, const std::string& key) { require(v > 0, key, v, "must be positive"); }
+std::vector<std::string> read_reductions(TableReader& root, const std::vector<std::string>& known) {
+  std::vector<std::string> reductions = root.strings_or("reductions", {});
+  std::string listed;
+  for (const auto& k : known) listed += std::string(listed.empty() ? "" : ", ") + "\"" + k + "\"";
+  for (const auto& r : reductions)
+    require(std::find(known.begin(), known.end(), r) != known.end(), "reductions", "\"" + r + "\"",
+            "known reductions: " + listed);
+  return reductions;
+}
+
+Box read_domain(TableReader& root) {
+  auto t = root.table("domain");
+  const Box b = read_box(t, "lo", "hi");
+  t.finish();
+  return b;
+}
 
 Box read_box(TableReader& t, const std::string& lo_key, const std::string& hi_key) {
   Box b{t.vec3(lo_key), t.vec3(hi_key)};
   for (int k = 0; k < 3; ++k)
-    require(b.lo[k] < b.hi[k], t.path(hi_key), fmt(b.hi), "must exceed " + t.path(lo_key) + " = " + fmt(b.lo) +
-                                                              " in every component");
+    require(b.lo[k] < b.hi[k], t.path(hi_key), vec_text(b.hi),
+            "must exceed " + t.path(lo_key) + " = " + vec_text(b.lo) + " in every component");
   return b;
 }
 
@@ -58,7 +79,7 @@ dem::Material read_material(TableReader t, const std::string& name, bool allow_p
     if (rolling_from_particle) *rolling_from_particle = false;
   }
   t.finish();
-  positive(m.youngs_modulus, t.path("youngs_modulus"));
+  require_positive(m.youngs_modulus, t.path("youngs_modulus"));
   require(m.poisson_ratio >= 0 && m.poisson_ratio < 0.5, t.path("poisson_ratio"), m.poisson_ratio,
           "must be in [0, 0.5)");
   require(m.restitution > 0 && m.restitution <= 1, t.path("restitution"), m.restitution, "must be in (0, 1]");
@@ -99,7 +120,7 @@ PhaseSpec read_phase(TableReader t, const std::string& name) {
   p.name = name;
   p.until = t.string("until");
   p.max_time = t.number("max_time");
-  positive(p.max_time, t.path("max_time"));
+  require_positive(p.max_time, t.path("max_time"));
   p.remove_walls = t.strings_or("remove_walls", {});
   if (p.until == "charge_in") {
     p.extra_time = t.number_or("extra_time", 0.0);
@@ -122,7 +143,7 @@ Numerics read_numerics(TableReader t) {
   n.gravity = t.vec3("gravity");
   n.allow_unsafe_dt = t.has("allow_unsafe_dt") ? t.boolean("allow_unsafe_dt") : false;
   t.finish();
-  positive(n.dt, "numerics.dt");
+  require_positive(n.dt, "numerics.dt");
   return n;
 }
 
@@ -132,9 +153,9 @@ AtRestRule read_at_rest(TableReader t, double dt) {
   a.max_speed = t.number("max_speed");
   a.check_interval = t.number("check_interval");
   t.finish();
-  positive(a.mean_speed, "at_rest.mean_speed");
-  positive(a.max_speed, "at_rest.max_speed");
-  positive(a.check_interval, "at_rest.check_interval");
+  require_positive(a.mean_speed, "at_rest.mean_speed");
+  require_positive(a.max_speed, "at_rest.max_speed");
+  require_positive(a.check_interval, "at_rest.check_interval");
   require(a.check_interval >= dt, "at_rest.check_interval", a.check_interval, "must be at least numerics.dt");
   return a;
 }
@@ -144,7 +165,7 @@ void read_output_and_run(TableReader& root, Experiment& e) {
     auto t = root.table("output");
     e.snapshot_interval = t.number("snapshot_interval");
     t.finish();
-    positive(e.snapshot_interval, "output.snapshot_interval");
+    require_positive(e.snapshot_interval, "output.snapshot_interval");
   }
   auto t = root.table("run");
   const std::int64_t seed = t.integer("seed");
@@ -188,8 +209,8 @@ void read_particle_and_materials(TableReader& root, Experiment& e) {
     e.particle.diameter = t.number("diameter");
     e.particle.density = t.number("density");
     t.finish();
-    positive(e.particle.diameter, "particle.diameter");
-    positive(e.particle.density, "particle.density");
+    require_positive(e.particle.diameter, "particle.diameter");
+    require_positive(e.particle.density, "particle.density");
   }
   auto mats = root.table("materials");
   e.particle_material = read_material(mats.table("particle"), "particle", false, nullptr);
@@ -211,19 +232,9 @@ Experiment parse_experiment(const std::string& text, const std::string& source_n
   Experiment e;
   e.table = parse_toml(text, source_name);
   TableReader root(e.table, "");
-  e.schema = root.integer("schema");
-  require(e.schema == kSchemaVersion, "schema", e.schema, "this cargoslip reads schema " + std::to_string(kSchemaVersion));
-  e.kind = root.string("kind");
-  require(e.kind == "rig", "kind", "\"" + e.kind + "\"", "unknown experiment kind (known: \"rig\")");
-  e.name = root.string("name");
-  require(!e.name.empty(), "name", "\"\"", "must not be empty");
-  e.description = root.string_or("description", "");
+  read_file_head(root, e, "rig", "unknown experiment kind (known: \"rig\")");
 
-  {
-    auto t = root.table("domain");
-    e.domain = read_box(t, "lo", "hi");
-    t.finish();
-  }
+  e.domain = read_domain(root);
   e.rig = read_rig_geometry(root.table("geometry"));
   read_particle_and_materials(root, e);
   {
@@ -236,9 +247,9 @@ Experiment parse_experiment(const std::string& text, const std::string& source_n
     e.feed.batch_period = t.number("batch_period");
     e.feed.max_attempts = t.integer("max_attempts");
     t.finish();
-    positive(e.feed.mass_rate, "feed.mass_rate");
-    positive(e.feed.charge_mass, "feed.charge_mass");
-    positive(e.feed.batch_period, "feed.batch_period");
+    require_positive(e.feed.mass_rate, "feed.mass_rate");
+    require_positive(e.feed.charge_mass, "feed.charge_mass");
+    require_positive(e.feed.batch_period, "feed.batch_period");
     require(e.feed.max_attempts > 0, "feed.max_attempts", e.feed.max_attempts, "must be positive");
   }
   e.numerics = read_numerics(root.table("numerics"));
@@ -254,14 +265,14 @@ Experiment parse_experiment(const std::string& text, const std::string& source_n
   // Cross-checks: everything inside the domain, the feed able to place its batches.
   const Box rig_box{Vec3(e.rig.x_left, e.rig.y_front, e.rig.z_floor),
                     Vec3(e.rig.x_right, e.rig.y_back, std::max(e.rig.hopper_left_top[1], e.rig.hopper_right_top[1]))};
-  require(e.domain.contains(rig_box), "domain", fmt(e.domain.lo) + " .. " + fmt(e.domain.hi),
-          "must contain the rig " + fmt(rig_box.lo) + " .. " + fmt(rig_box.hi));
+  require(e.domain.contains(rig_box), "domain", vec_text(e.domain.lo) + " .. " + vec_text(e.domain.hi),
+          "must contain the rig " + vec_text(rig_box.lo) + " .. " + vec_text(rig_box.hi));
   require(e.domain.contains(e.feed.region), "feed.region_lo/region_hi",
-          fmt(e.feed.region.lo) + " .. " + fmt(e.feed.region.hi),
-          "the insertion region lies outside the domain " + fmt(e.domain.lo) + " .. " + fmt(e.domain.hi));
+          vec_text(e.feed.region.lo) + " .. " + vec_text(e.feed.region.hi),
+          "the insertion region lies outside the domain " + vec_text(e.domain.lo) + " .. " + vec_text(e.domain.hi));
   for (int k = 0; k < 3; ++k)
     require(e.feed.region.hi[k] - e.feed.region.lo[k] >= e.particle.diameter, "feed.region_hi",
-            fmt(e.feed.region.hi), "the insertion region must be at least one particle diameter wide in x, y and z");
+            vec_text(e.feed.region.hi), "the insertion region must be at least one particle diameter wide in x, y and z");
   const double mp = e.particle.mass();
   require(e.feed.charge_mass >= mp, "feed.charge_mass", e.feed.charge_mass, "is less than one particle");
   const double batch_mass = e.feed.mass_rate * e.feed.batch_period;

@@ -110,6 +110,13 @@ double feed_residence_time(const FeedSpec& f, const dem::Vec3& gravity);
 // Readers of the sections every experiment kind shares (used by parse_experiment and by the
 // readers of other kinds, e.g. experiment/hold_experiment.h).
 class TableReader;
+/// The file's head: schema (this cargoslip's), kind (`kind`, else an InputError saying `kind_rule`),
+/// name (not empty) and description.
+void read_file_head(TableReader& root, Experiment& e, const std::string& kind, const std::string& kind_rule);
+/// The file's reductions (none if absent), each one of `known`.
+std::vector<std::string> read_reductions(TableReader& root, const std::vector<std::string>& known);
+/// The [domain] table: lo < hi.
+Box read_domain(TableReader& root);
 /// A box from two vec3 keys (lo < hi in every component).
 Box read_box(TableReader& t, const std::string& lo_key, const std::string& hi_key);
 /// A [materials.X] table; with allow_particle_rolling, rolling_friction may be "particle".

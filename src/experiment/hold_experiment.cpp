@@ -34,17 +34,6 @@ double RollProfile::rate(double tau) const {
 }
 
 // ---------------------------------------------------------------- helpers
-static std::string fmt(const Vec3& v) {
-  std::ostringstream os;
-  os << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
-  return os.str();
-}
-static std::string fmt_number(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-static void positive(double v, const std::string& key) { require(v > 0, key, v, "must be positive"); }
 
 static geometry::HoldDimensions read_hold_geometry(TableReader t, double* slice_length) {
   geometry::HoldDimensions d;
@@ -64,7 +53,7 @@ static geometry::HoldDimensions read_hold_geometry(TableReader t, double* slice_
   } else if (fa == "periodic") {
     d.bulkheads = false;
     *slice_length = t.number("slice_length");
-    positive(*slice_length, "geometry.slice_length");
+    require_positive(*slice_length, "geometry.slice_length");
     require(*slice_length <= d.length, "geometry.slice_length", *slice_length, "must not exceed geometry.length");
   } else {
     throw InputError("geometry.fore_aft = \"" + fa + "\": must be \"bulkheads\" or \"periodic\"");
@@ -84,22 +73,6 @@ bool is_hold_experiment_text(const std::string& text) {
   }
 }
 
-// schema, kind, name, description and reductions: the file's top-level keys.
-static void read_hold_header(TableReader& root, HoldExperiment& h) {
-  Experiment& e = h.base;
-  e.schema = root.integer("schema");
-  require(e.schema == kSchemaVersion, "schema", e.schema, "this cargoslip reads schema " + std::to_string(kSchemaVersion));
-  e.kind = root.string("kind");
-  require(e.kind == "hold", "kind", "\"" + e.kind + "\"", "a hold experiment must have kind = \"hold\"");
-  e.name = root.string("name");
-  require(!e.name.empty(), "name", "\"\"", "must not be empty");
-  e.description = root.string_or("description", "");
-  h.reductions = root.strings_or("reductions", {});
-  for (const auto& r : h.reductions)
-    require(r == "slice" || r == "coarse" || r == "fast_fill", "reductions", "\"" + r + "\"",
-            "known reductions: \"slice\", \"coarse\", \"fast_fill\"");
-}
-
 // [loading]: the source (stream or line) and the stream's rate, charge, velocity and region. The
 // geometry (hatch, fore-aft) and the particle are read before it.
 static HoldLoading read_loading(TableReader t, const HoldExperiment& h) {
@@ -107,10 +80,10 @@ static HoldLoading read_loading(TableReader t, const HoldExperiment& h) {
   L.source = t.string("source");
   if (L.source == "stream") {
     L.stream_radius = t.number("stream_radius");
-    positive(L.stream_radius, "loading.stream_radius");
+    require_positive(L.stream_radius, "loading.stream_radius");
   } else if (L.source == "line") {
     L.line_half_width = t.number("line_half_width");
-    positive(L.line_half_width, "loading.line_half_width");
+    require_positive(L.line_half_width, "loading.line_half_width");
   } else {
     throw InputError("loading.source = \"" + L.source + "\": must be \"stream\" or \"line\"");
   }
@@ -122,11 +95,11 @@ static HoldLoading read_loading(TableReader t, const HoldExperiment& h) {
   L.batch_period = t.number("batch_period");
   L.max_attempts = t.integer("max_attempts");
   t.finish();
-  positive(L.mass_rate, "loading.mass_rate");
-  positive(L.charge_mass, "loading.charge_mass");
-  positive(L.region_height, "loading.region_height");
+  require_positive(L.mass_rate, "loading.mass_rate");
+  require_positive(L.charge_mass, "loading.charge_mass");
+  require_positive(L.region_height, "loading.region_height");
   require(L.clearance >= 0, "loading.clearance", L.clearance, "must be >= 0");
-  positive(L.batch_period, "loading.batch_period");
+  require_positive(L.batch_period, "loading.batch_period");
   require(L.max_attempts > 0, "loading.max_attempts", L.max_attempts, "must be positive");
   require(L.clearance + L.region_height <= h.geometry.hatch_z, "loading.clearance", L.clearance,
           "clearance + region_height must not exceed the hatch (geometry.hatch_z = " +
@@ -138,10 +111,10 @@ static HoldLoading read_loading(TableReader t, const HoldExperiment& h) {
   const double d = h.base.particle.diameter;
   if (L.source == "stream")
     require(d <= L.stream_radius, "loading.stream_radius", L.stream_radius,
-            "is smaller than the grain (particle.diameter = " + fmt_number(d) + " m): a grain must fit in the stream");
+            "is smaller than the grain (particle.diameter = " + number_text(d) + " m): a grain must fit in the stream");
   else
     require(d <= L.line_half_width, "loading.line_half_width", L.line_half_width,
-            "is smaller than the grain (particle.diameter = " + fmt_number(d) +
+            "is smaller than the grain (particle.diameter = " + number_text(d) +
                 " m): a grain must fit in the line source");
   return L;
 }
@@ -160,8 +133,8 @@ static RollProfile read_roll(TableReader t, const Experiment& e) {
   r.out_time = t.number("out_time");
   r.back_time = t.number("back_time");
   t.finish();
-  positive(r.out_time, "roll.out_time");
-  positive(r.back_time, "roll.back_time");
+  require_positive(r.out_time, "roll.out_time");
+  require_positive(r.back_time, "roll.back_time");
   const int k = e.phase_index(r.phase);
   require(k >= 0, "roll.phase", "\"" + r.phase + "\"", "no such phase in phases.sequence");
   int charge_index = 0;
@@ -181,10 +154,10 @@ static HoldSlipSpec read_slip(TableReader t) {
   s.duration = t.number("duration");
   s.moved_distance = t.number("moved_distance");
   t.finish();
-  positive(s.speed, "slip.speed");
+  require_positive(s.speed, "slip.speed");
   require(s.mass_fraction > 0 && s.mass_fraction < 1, "slip.mass_fraction", s.mass_fraction, "must be in (0, 1)");
   require(s.duration >= 0, "slip.duration", s.duration, "must be >= 0");
-  positive(s.moved_distance, "slip.moved_distance");
+  require_positive(s.moved_distance, "slip.moved_distance");
   return s;
 }
 
@@ -238,7 +211,7 @@ static void check_domain_holds_the_roll(const HoldExperiment& h) {
           << w.z() << ") at " << dem::rad2deg(a) << " deg";
       require(w.x() >= e.domain.lo.x() && w.x() <= e.domain.hi.x() && w.z() >= e.domain.lo.z() &&
                   w.z() <= e.domain.hi.z(),
-              "domain.lo/hi", fmt(e.domain.lo) + " .. " + fmt(e.domain.hi), why.str());
+              "domain.lo/hi", vec_text(e.domain.lo) + " .. " + vec_text(e.domain.hi), why.str());
     }
   }
 }
@@ -249,11 +222,12 @@ static void check_domain(const HoldExperiment& h) {
   const auto& g = h.geometry;
   if (h.periodic()) {
     const double ly = e.domain.hi.y() - e.domain.lo.y();
-    require(std::fabs(ly - h.slice_length) < 1e-9 * std::max(1.0, ly), "domain.hi", fmt(e.domain.hi),
+    require(std::fabs(ly - h.slice_length) < 1e-9 * std::max(1.0, ly), "domain.hi", vec_text(e.domain.hi),
             "a periodic slice's domain must span y over geometry.slice_length = " + std::to_string(h.slice_length));
   } else {
     require(e.domain.lo.y() <= -0.5 * g.length && e.domain.hi.y() >= 0.5 * g.length, "domain.lo/hi",
-            fmt(e.domain.lo) + " .. " + fmt(e.domain.hi), "must contain the bulkheads at y = +-geometry.length/2");
+            vec_text(e.domain.lo) + " .. " + vec_text(e.domain.hi),
+            "must contain the bulkheads at y = +-geometry.length/2");
   }
   check_domain_holds_the_roll(h);
 }
@@ -264,7 +238,7 @@ static void check_loading_region(const HoldExperiment& h) {
   const Experiment& e = h.base;
   const auto& g = h.geometry;
   const HoldLoading& L = h.loading;
-  require(e.domain.hi.z() >= g.hatch_z, "domain.hi", fmt(e.domain.hi), "must reach the hatch (geometry.hatch_z)");
+  require(e.domain.hi.z() >= g.hatch_z, "domain.hi", vec_text(e.domain.hi), "must reach the hatch (geometry.hatch_z)");
   require(L.source == "line" || (L.stream_radius < 0.5 * g.tank_top_width), "loading.stream_radius", L.stream_radius,
           "the stream must fall on the tank top");
   // The region must hold the particles that are in it at once (random placement jams above ~0.3).
@@ -290,13 +264,10 @@ HoldExperiment parse_hold_experiment(const std::string& text, const std::string&
   Experiment& e = h.base;
   e.table = parse_toml(text, source_name);
   TableReader root(e.table, "");
-  read_hold_header(root, h);
+  read_file_head(root, e, "hold", "a hold experiment must have kind = \"hold\"");
+  h.reductions = read_reductions(root, {"slice", "coarse", "fast_fill"});
   h.geometry = read_hold_geometry(root.table("geometry"), &h.slice_length);
-  {
-    auto t = root.table("domain");
-    e.domain = read_box(t, "lo", "hi");
-    t.finish();
-  }
+  e.domain = read_domain(root);
   read_particle_and_materials(root, e);
   h.loading = read_loading(root.table("loading"), h);
   e.numerics = read_numerics(root.table("numerics"));
@@ -384,7 +355,7 @@ MaterialFile parse_material_file(const std::string& text, const std::string& sou
       m.particle.friction = p.number("friction");
       m.particle.rolling_friction = p.number("rolling_friction");
       p.finish();
-      positive(m.density, "material.particle.density");
+      require_positive(m.density, "material.particle.density");
       m.particle.density = m.density;
       dem::validate(m.particle);
     }

@@ -26,34 +26,6 @@ double TiltProfile::angular_rate(double tau) const {
 
 // ---------------------------------------------------------------- helpers
 namespace {
-std::string fmt(const Vec3& v) {
-  std::ostringstream os;
-  os << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
-  return os.str();
-}
-std::string fmt_number(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-void positive(double v, const std::string& key) { require(v > 0, key, v, "must be positive"); }
-
-// schema, kind, name, description and reductions: the file's top-level keys.
-void read_tilt_header(TableReader& root, TiltExperiment& x) {
-  Experiment& e = x.base;
-  e.schema = root.integer("schema");
-  require(e.schema == kSchemaVersion, "schema", e.schema, "this cargoslip reads schema " + std::to_string(kSchemaVersion));
-  e.kind = root.string("kind");
-  require(e.kind == "tilt_box", "kind", "\"" + e.kind + "\"", "a tilting-box experiment must have kind = \"tilt_box\"");
-  e.name = root.string("name");
-  require(!e.name.empty(), "name", "\"\"", "must not be empty");
-  e.description = root.string_or("description", "");
-  x.reductions = root.strings_or("reductions", {});
-  for (const auto& r : x.reductions)
-    require(r == "fast_tilt" || r == "coarse" || r == "small_box", "reductions", "\"" + r + "\"",
-            "known reductions: \"fast_tilt\", \"coarse\", \"small_box\"");
-}
-
 // [box] and [grating].
 geometry::TiltBoxDimensions read_box_and_grating(TableReader& root) {
   geometry::TiltBoxDimensions d;
@@ -88,17 +60,17 @@ TiltFill read_fill(TableReader t) {
   f.bed_packing = t.number("bed_packing");
   f.strike_phase = t.string("strike_phase");
   t.finish();
-  positive(f.mass_rate, "fill.mass_rate");
-  positive(f.charge_mass, "fill.charge_mass");
-  positive(f.region_height, "fill.region_height");
+  require_positive(f.mass_rate, "fill.mass_rate");
+  require_positive(f.charge_mass, "fill.charge_mass");
+  require_positive(f.region_height, "fill.region_height");
   require(f.clearance >= 0, "fill.clearance", f.clearance, "must be >= 0");
-  positive(f.batch_period, "fill.batch_period");
+  require_positive(f.batch_period, "fill.batch_period");
   require(f.max_attempts > 0, "fill.max_attempts", f.max_attempts, "must be positive");
-  positive(f.bed_speed, "fill.bed_speed");
+  require_positive(f.bed_speed, "fill.bed_speed");
   require(f.bed_packing > 0 && f.bed_packing < 0.75, "fill.bed_packing", f.bed_packing,
           "must be in (0, 0.75) (spheres pack at most 0.74)");
   require(f.velocity.norm() > f.bed_speed, "fill.bed_speed", f.bed_speed,
-          "must be below the pour's speed |fill.velocity| = " + fmt_number(f.velocity.norm()) +
+          "must be below the pour's speed |fill.velocity| = " + number_text(f.velocity.norm()) +
               " m/s (a grain just poured must not count as the bed)");
   return f;
 }
@@ -128,14 +100,14 @@ TiltSlideSpec read_slide(TableReader t) {
   const double every = t.number("profile_every_deg");
   const double read = t.number("read_to_deg");
   t.finish();
-  positive(s.speed, "slide.speed");
+  require_positive(s.speed, "slide.speed");
   require(s.mass_fraction > 0 && s.mass_fraction < 1, "slide.mass_fraction", s.mass_fraction, "must be in (0, 1)");
   require(s.duration >= 0, "slide.duration", s.duration, "must be >= 0");
   require(range[0] >= 0 && range[1] > range[0], "slide.search_range_deg",
-          "[" + fmt_number(range[0]) + ", " + fmt_number(range[1]) + "]", "must be [from, to] with 0 <= from < to");
-  positive(s.moved_distance, "slide.moved_distance");
-  positive(every, "slide.profile_every_deg");
-  positive(read, "slide.read_to_deg");
+          "[" + number_text(range[0]) + ", " + number_text(range[1]) + "]", "must be [from, to] with 0 <= from < to");
+  require_positive(s.moved_distance, "slide.moved_distance");
+  require_positive(every, "slide.profile_every_deg");
+  require_positive(read, "slide.read_to_deg");
   s.search_from = deg2rad(range[0]);
   s.search_to = deg2rad(range[1]);
   s.profile_every = deg2rad(every);
@@ -144,7 +116,7 @@ TiltSlideSpec read_slide(TableReader t) {
 }
 
 std::string range_text(const TiltSlideSpec& s) {
-  return "[" + fmt_number(rad2deg(s.search_from)) + ", " + fmt_number(rad2deg(s.search_to)) + "]";
+  return "[" + number_text(rad2deg(s.search_from)) + ", " + number_text(rad2deg(s.search_to)) + "]";
 }
 }  // namespace
 
@@ -169,7 +141,7 @@ void check_phases(const TiltExperiment& x) {
           "must come after the pour and not after the tilt");
   const double need = x.tilt.time_at(x.slide.search_to) + x.slide.duration;
   require(e.phases[k].max_time >= need - 1e-9, "phases." + x.tilt.phase + ".max_time", e.phases[k].max_time,
-          "must be at least " + fmt_number(need) +
+          "must be at least " + number_text(need) +
               " s: the tilt must pass the top of the slide's search range (slide.search_range_deg = " +
               range_text(x.slide) + " at tilt.rate_deg_s) and the rule's duration after it");
 }
@@ -201,7 +173,7 @@ void check_domain_holds_the_tilt(const TiltExperiment& x) {
           << q[0] << ", " << q[1] << ") reaches (" << wx << ", " << wz << ") at " << rad2deg(a) << " deg";
       require(wx >= e.domain.lo.x() && wx <= e.domain.hi.x() && wz >= e.domain.lo.z() && wz <= e.domain.hi.z() &&
                   e.domain.lo.y() <= 0 && e.domain.hi.y() >= b.width,
-              "domain.lo/hi", fmt(e.domain.lo) + " .. " + fmt(e.domain.hi), why.str());
+              "domain.lo/hi", vec_text(e.domain.lo) + " .. " + vec_text(e.domain.hi), why.str());
     }
   }
 }
@@ -215,13 +187,13 @@ void check_fill(const TiltExperiment& x) {
   require(d < x.box.width && d < x.box.length && d < x.box.height - x.box.depth, "particle.diameter", d,
           "a grain must fit in the box above the grating");
   require(d <= f.region_height, "fill.region_height", f.region_height,
-          "is smaller than the grain (particle.diameter = " + fmt_number(d) + " m)");
+          "is smaller than the grain (particle.diameter = " + number_text(d) + " m)");
   require(f.max_region_bottom > x.box.height, "fill.max_region_bottom", f.max_region_bottom,
-          "must be above the rim (box.height = " + fmt_number(x.box.height) + " m): the box is filled over it");
+          "must be above the rim (box.height = " + number_text(x.box.height) + " m): the box is filled over it");
   const double top = f.max_region_bottom + f.region_height;
-  require(e.domain.hi.z() >= top, "domain.hi", fmt(e.domain.hi),
+  require(e.domain.hi.z() >= top, "domain.hi", vec_text(e.domain.hi),
           "must reach the pour's region at its highest (fill.max_region_bottom + fill.region_height = " +
-              fmt_number(top) + " m)");
+              number_text(top) + " m)");
   const double mp = e.particle.mass();
   require(f.charge_mass >= mp, "fill.charge_mass", f.charge_mass, "is less than one particle");
   const double per_batch = std::ceil(f.mass_rate * f.batch_period / mp);
@@ -256,13 +228,10 @@ TiltExperiment parse_tilt_experiment(const std::string& text, const std::string&
   Experiment& e = x.base;
   e.table = parse_toml(text, source_name);
   TableReader root(e.table, "");
-  read_tilt_header(root, x);
+  read_file_head(root, e, "tilt_box", "a tilting-box experiment must have kind = \"tilt_box\"");
+  x.reductions = read_reductions(root, {"fast_tilt", "coarse", "small_box"});
   x.box = read_box_and_grating(root);
-  {
-    auto t = root.table("domain");
-    e.domain = read_box(t, "lo", "hi");
-    t.finish();
-  }
+  e.domain = read_domain(root);
   read_particle_and_materials(root, e);
   x.fill = read_fill(root.table("fill"));
   e.numerics = read_numerics(root.table("numerics"));

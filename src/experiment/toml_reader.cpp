@@ -154,4 +154,18 @@ void TableReader::finish() const {
   }
 }
 
+std::string vec_text(const dem::Vec3& v) {
+  std::ostringstream os;
+  os << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+  return os.str();
+}
+
+std::string number_text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+void require_positive(double v, const std::string& key) { require(v > 0, key, v, "must be positive"); }
+
 }  // namespace cs::experiment

@@ -58,5 +58,11 @@ class TableReader {
 
 /// Render a node for an error message (strings quoted, tables as "{...}").
 std::string describe(const toml::node& n);
+/// A vector as the readers' error messages write it: "[x, y, z]".
+std::string vec_text(const dem::Vec3& v);
+/// A number as the readers' error messages write it (an ostream's default form).
+std::string number_text(double v);
+/// InputError naming `key` ("must be positive") unless v > 0.
+void require_positive(double v, const std::string& key);
 
 }  // namespace cs::experiment
