@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/engine_run_args.h"
 #include "common/error.h"
 #include "engines/engines.h"
 #include "experiment/hold_cost.h"
@@ -25,18 +26,12 @@
 
 namespace {
 
-struct HoldArgs {
-  std::string experiment, material, out;
-  std::optional<double> mu_s, mu_r;
-  std::int64_t seed = -1;
-  int threads = -1;
+// samples: "all" or "roll".
+struct HoldArgs : cs::cli::EngineRunArgs {
+  std::string material;
   double throughput = 0;
-  bool dry_run = false, json = false, no_snapshots = false, no_plots = false, quiet = false, resume = false;
-  double checkpoint_every = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
-  std::string engine = "cargoslip";  // engines::engine_names()
-  int np = 1;                        // MPI ranks of each LIGGGHTS run
-  std::string samples = "all";       // --engine liggghts: time-series dumps in "all" phases or the "roll" only
-  double liggghts_rate = 0;          // dry run: LIGGGHTS particle-steps/s per core (0: the measured figure)
+  bool dry_run = false;
+  double liggghts_rate = 0;  // dry run: LIGGGHTS particle-steps/s per core (0: the measured figure)
 };
 
 // The projected cost (`--dry-run`) of x, the experiment with its overrides: here and on a cluster.
@@ -113,11 +108,7 @@ void run(const HoldArgs& a) {
     apply_material(e, m);
     material = {{"file", a.material}, {"from", "material file (calibration)"}, {"calibration", m.calibration}};
   }
-  RigOverrides o;
-  o.mu_s = a.mu_s;
-  o.mu_r = a.mu_r;
-  if (a.seed >= 0) o.seed = static_cast<std::uint64_t>(a.seed);
-  if (a.threads >= 0) o.threads = a.threads;
+  const RigOverrides o = a.overrides();
   if (a.mu_s || a.mu_r) material["overrides"] = {{"mu_s", a.mu_s ? *a.mu_s : -1}, {"mu_r", a.mu_r ? *a.mu_r : -1}};
   if (a.dry_run) {
     dry_run(a, with_overrides(e, o));
@@ -125,25 +116,14 @@ void run(const HoldArgs& a) {
   }
 
   HoldOptions opt;
-  opt.snapshots = !a.no_snapshots;
-  opt.plots = !a.no_plots;
-  opt.quiet = a.quiet || a.json;
+  a.apply_to(opt);
   opt.theory = cs::theory::hold_theory_values();
   opt.material = material;
-  if (!std::isnan(a.checkpoint_every)) opt.checkpoint_every = a.checkpoint_every;
-  opt.resume = a.resume;
   cs::require(a.samples == "all" || a.samples == "roll", "--samples", a.samples, "known: all, roll");
   const cs::engines::Engine engine =
       cs::engines::engine(a.engine, {.np = a.np, .hold_samples_all_phases = a.samples == "all"});
-  if (!a.out.empty()) {
-    opt.out_dir = a.out;
-  } else {
-    const HoldExperiment x = with_overrides(e, o);
-    std::ostringstream os;
-    os << "runs/" << x.base.name << "-mus" << x.base.particle_material.friction << "-mur"
-       << x.base.particle_material.rolling_friction << "-seed" << x.base.seed << engine.run_folder_suffix();
-    opt.out_dir = os.str();
-  }
+  opt.out_dir = !a.out.empty() ? a.out
+                               : cs::cli::default_run_folder(with_overrides(e, o).base, engine.run_folder_suffix());
   // Ctrl-C / kill: stop at the next chunk (or stop LIGGGHTS) so the partial run folder is removed
   // (or, with checkpoints, kept with its last checkpoint for --resume).
   cs::experiment::stop_on_signals();
@@ -165,26 +145,16 @@ CS_REGISTER_COMMAND(35, [](CLI::App& app) {
   sub->add_option("--material", a->material, "Material file written by the calibration (material.toml)");
   sub->add_option("--mu-s", a->mu_s, "Particle sliding friction mu_s (overrides the file/material)");
   sub->add_option("--mu-r", a->mu_r, "Particle rolling friction mu_r (overrides the file/material)");
-  sub->add_option("--seed", a->seed, "Insertion seed (default: run.seed of the file)");
-  sub->add_option("--threads", a->threads, "OpenMP threads (default: run.threads of the file; 0 = all)");
-  sub->add_option("--out", a->out, "Run folder (default runs/<name>-mus<A>-mur<B>-seed<S>)");
-  sub->add_option("--checkpoint-every", a->checkpoint_every,
-                  "Save a checkpoint every SECONDS of wall clock (0: at every at-rest check); a stopped or "
-                  "killed run keeps its partial folder and --resume continues it");
-  sub->add_flag("--resume", a->resume,
-                "Continue the stopped run in --out from its checkpoint (same experiment and options)");
+  a->add_run_flags(sub);
   sub->add_flag("--dry-run", a->dry_run, "Print particles, memory, particle-steps and hours here; run nothing");
   sub->add_option("--throughput", a->throughput,
                   "Dry run: particle-steps/s to project with (default: measure a short bench in-process)");
-  sub->add_option("--engine", a->engine, "cargoslip (our engine) or liggghts (LIGGGHTS 3.8 via mpirun)");
-  sub->add_option("--np", a->np, "MPI ranks of LIGGGHTS (with --engine liggghts)");
+  a->add_engine_flags(sub);
   sub->add_option("--samples", a->samples,
                   "With --engine liggghts: time-series dumps in all phases (all, default) or the roll phase only (roll)");
   sub->add_option("--liggghts-rate", a->liggghts_rate,
                   "Dry run: LIGGGHTS particle-steps/s per core for the cluster cost (default: the measured 4.75e6)");
-  sub->add_flag("--no-snapshots", a->no_snapshots, "Write no HDF5/XDMF snapshot series");
-  sub->add_flag("--no-plots", a->no_plots, "Do not run scripts/plot_hold.py");
-  sub->add_flag("--quiet", a->quiet, "No progress lines on stderr");
+  a->add_output_flags(sub, "plot_hold.py");
   sub->add_flag("--json", a->json, "Print one JSON object on stdout (summary.json, or the dry run's cost)");
   sub->callback([a] { run(*a); });
 });

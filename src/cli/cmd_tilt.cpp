@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli/command.h"
+#include "cli/engine_run_args.h"
 #include "common/error.h"
 #include "engines/engines.h"
 #include "experiment/sequence.h"
@@ -20,17 +21,8 @@
 
 namespace {
 
-struct TiltArgs {
-  std::string experiment, out;
-  std::optional<double> mu_s, mu_r;
-  std::int64_t seed = -1;
-  int threads = -1;
-  bool json = false, no_snapshots = false, no_plots = false, quiet = false, resume = false;
-  double checkpoint_every = std::numeric_limits<double>::quiet_NaN();  // NaN: not given
-  std::string engine = "cargoslip";  // engines::engine_names()
-  int np = 1;                        // MPI ranks of each LIGGGHTS run
-  std::string samples = "all";       // --engine liggghts: time-series dumps in "all" phases or the "tilt" only
-};
+// samples: "all" or "tilt".
+using TiltArgs = cs::cli::EngineRunArgs;
 
 void print_outcome(const cs::experiment::TiltOutcome& r) {
   const auto& s = r.summary;
@@ -53,30 +45,15 @@ void print_outcome(const cs::experiment::TiltOutcome& r) {
 void run(const TiltArgs& a) {
   using namespace cs::experiment;
   const TiltExperiment e = read_tilt_experiment(a.experiment);
-  RigOverrides o;
-  o.mu_s = a.mu_s;
-  o.mu_r = a.mu_r;
-  if (a.seed >= 0) o.seed = static_cast<std::uint64_t>(a.seed);
-  if (a.threads >= 0) o.threads = a.threads;
+  const RigOverrides o = a.overrides();
   TiltOptions opt;
-  opt.snapshots = !a.no_snapshots;
-  opt.plots = !a.no_plots;
-  opt.quiet = a.quiet || a.json;
-  if (!std::isnan(a.checkpoint_every)) opt.checkpoint_every = a.checkpoint_every;
-  opt.resume = a.resume;
+  a.apply_to(opt);
   cs::require(a.samples == "all" || a.samples == "tilt", "--samples", a.samples, "known: all, tilt");
   cs::require(a.np >= 1, "--np", a.np, "must be >= 1");
   const cs::engines::Engine engine =
       cs::engines::engine(a.engine, {.np = a.np, .tilt_samples_all_phases = a.samples == "all"});
-  if (!a.out.empty()) {
-    opt.out_dir = a.out;
-  } else {
-    const TiltExperiment x = with_overrides(e, o);
-    std::ostringstream os;
-    os << "runs/" << x.base.name << "-mus" << x.base.particle_material.friction << "-mur"
-       << x.base.particle_material.rolling_friction << "-seed" << x.base.seed << engine.run_folder_suffix();
-    opt.out_dir = os.str();
-  }
+  opt.out_dir = !a.out.empty() ? a.out
+                               : cs::cli::default_run_folder(with_overrides(e, o).base, engine.run_folder_suffix());
   stop_on_signals();  // Ctrl-C / kill: stop at the next chunk; the partial folder is removed or kept
   const TiltOutcome r = engine.run_tilt(e, o, opt);
   if (a.json) {
@@ -95,20 +72,11 @@ CS_REGISTER_COMMAND(37, [](CLI::App& app) {
       ->required();
   sub->add_option("--mu-s", a->mu_s, "Particle sliding friction mu_s (overrides the file)");
   sub->add_option("--mu-r", a->mu_r, "Particle rolling friction mu_r (overrides the file)");
-  sub->add_option("--seed", a->seed, "Insertion seed (default: run.seed of the file)");
-  sub->add_option("--threads", a->threads, "OpenMP threads (default: run.threads of the file; 0 = all)");
-  sub->add_option("--out", a->out, "Run folder (default runs/<name>-mus<A>-mur<B>-seed<S>)");
-  sub->add_option("--checkpoint-every", a->checkpoint_every,
-                  "Save a checkpoint every SECONDS of wall clock (0: at every at-rest check); a stopped or "
-                  "killed run keeps its partial folder and --resume continues it");
-  sub->add_flag("--resume", a->resume, "Continue the stopped run in --out from its checkpoint (same experiment and options)");
-  sub->add_option("--engine", a->engine, "cargoslip (our engine) or liggghts (LIGGGHTS 3.8 via mpirun)");
-  sub->add_option("--np", a->np, "MPI ranks of LIGGGHTS (with --engine liggghts)");
+  a->add_run_flags(sub);
+  a->add_engine_flags(sub);
   sub->add_option("--samples", a->samples,
                   "With --engine liggghts: time-series dumps in all phases (all, default) or the tilt phase only (tilt)");
-  sub->add_flag("--no-snapshots", a->no_snapshots, "Write no HDF5/XDMF snapshot series");
-  sub->add_flag("--no-plots", a->no_plots, "Do not run scripts/plot_tilt.py");
-  sub->add_flag("--quiet", a->quiet, "No progress lines on stderr");
+  a->add_output_flags(sub, "plot_tilt.py");
   sub->add_flag("--json", a->json, "Print one JSON object on stdout (summary.json)");
   sub->callback([a] { run(*a); });
 });
