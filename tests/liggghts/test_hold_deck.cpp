@@ -17,24 +17,20 @@
 #include "liggghts/hold_deck.h"
 #include "liggghts/run_log.h"
 #include "liggghts/tools.h"
+#include "tests/liggghts/hold_tilt_support.h"
 #include "tests/require_tool.h"
 
 namespace fs = std::filesystem;
 using namespace cs;
+using namespace cs::test;
 
 namespace {
 
 experiment::HoldExperiment hold(const std::string& name) {
-  return experiment::read_hold_experiment(fs::path(CARGOSLIP_SOURCE_DIR) / "experiments" / (name + ".toml"));
+  return experiment::read_hold_experiment(experiment_file(name));
 }
 
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("cs-hold-deck-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
-bool has(const std::string& t, const std::string& what) { return t.find(what) != std::string::npos; }
+fs::path scratch(const std::string& name) { return scratch_dir("cs-hold-deck-" + name); }
 
 // The atoms at the end of the last run ("Loop time of T on P procs for N steps with M atoms").
 long last_atoms(const std::string& log) {
@@ -89,8 +85,7 @@ TEST(HoldDeck, FullHoldMeshRollAndSpout) {
   EXPECT_TRUE(has(t, "run $(v_ph0_kb*1000) pre ${cs_pre} post no\nvariable cs_pre string no\n"));
   // Run boundaries (deck.h): every run continues without a set-up unless a fix, region or dump
   // changed; the chunk's new insertion fix asks for one; phase ends are written by write_dump.
-  EXPECT_FALSE(std::regex_search(t, std::regex("(^|\n)run [^\n]*\n(?!variable cs_pre string no\n)")));
-  EXPECT_FALSE(std::regex_search(t, std::regex("(^|\n)run (?![^\n]* pre \\$\\{cs_pre\\} post no\n)")));
+  expect_runs_set_up_only_when_asked(t);
   EXPECT_TRUE(has(t, "ntry_mc 100000\nvariable cs_pre string yes\n"));
   EXPECT_TRUE(has(t, "unfix ins\nregion feed delete\nvariable cs_pre string yes\n"));
   EXPECT_TRUE(has(t, "write_dump all custom phase_load.dump id x y z"));

@@ -11,33 +11,22 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
-#include <set>
 
 #include "common/files.h"
 #include "experiment/hold_experiment.h"
 #include "experiment/hold_run.h"
-#include "io/stl.h"
 #include "liggghts/hold_liggghts.h"
+#include "tests/liggghts/hold_tilt_support.h"
 #include "tests/require_tool.h"
 
 namespace fs = std::filesystem;
 using namespace cs;
-
-namespace {
-
-std::set<std::string> keys(const nlohmann::json& j) {
-  std::set<std::string> k;
-  for (auto it = j.begin(); it != j.end(); ++it) k.insert(it.key());
-  return k;
-}
-
-}  // namespace
+using namespace cs::test;
 
 TEST(HoldLiggghts, TinyHoldEndToEndLikeOurEngine) {
   CS_REQUIRE_LIGGGHTS();
-  const auto h = experiment::read_hold_experiment(fs::path(CARGOSLIP_SOURCE_DIR) / "experiments/hold-test.toml");
-  const fs::path base = fs::temp_directory_path() / ("cs-hold-liggghts-" + std::to_string(::getpid()));
-  fs::remove_all(base);
+  const auto h = experiment::read_hold_experiment(experiment_file("hold-test"));
+  const fs::path base = scratch_dir("cs-hold-liggghts");
   experiment::HoldOptions opt;
   opt.quiet = true;
   opt.plots = false;
@@ -47,9 +36,7 @@ TEST(HoldLiggghts, TinyHoldEndToEndLikeOurEngine) {
   const auto ours = experiment::run_hold(h, {}, opt);
 
   // The same summary keys as our engine's, plus "engine"; the same files.
-  auto k = keys(r.summary);
-  EXPECT_EQ(k.erase("engine"), 1u);
-  EXPECT_EQ(k, keys(ours.summary));
+  expect_our_keys_plus_engine(r.summary, ours.summary);
   for (const char* f : {"summary.json", "timeseries.csv", "section.csv", "hold_section.csv", "final.h5",
                         "experiment.toml", "snapshots.h5", "liggghts/in.cargoslip", "liggghts/log.liggghts"})
     EXPECT_TRUE(fs::exists(base / "liggghts" / f)) << f;
@@ -77,14 +64,8 @@ TEST(HoldLiggghts, TinyHoldEndToEndLikeOurEngine) {
   // (the tank top's normal 20 deg from z; the STL has 6 digits), and the series reaches 20 deg.
   // At the roll's end it is upright again, where it started.
   auto mesh_tilt_deg = [&](const std::string& prefix) {
-    std::optional<fs::path> f;
-    for (const auto& de : fs::directory_iterator(base / "liggghts" / "liggghts"))
-      if (de.path().filename().string().rfind(prefix, 0) == 0) f = de.path();
-    if (!f) return -1.0;
-    const auto tris = io::read_stl(*f);
-    if (tris.empty()) return -1.0;
-    const auto n = (tris[0].b - tris[0].a).cross(tris[0].c - tris[0].a).normalized();  // the first tank-top triangle
-    return std::acos(std::min(1.0, std::fabs(n.z()))) * 180 / M_PI;
+    const auto n = first_mesh_normal(base / "liggghts" / "liggghts", prefix);  // the first tank-top triangle
+    return n ? tilt_from_vertical_deg(*n) : -1.0;
   };
   EXPECT_NEAR(mesh_tilt_deg("roll_turn"), 20.0, 1e-3);
   EXPECT_NEAR(mesh_tilt_deg("roll_end"), 0.0, 1e-3);

@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <regex>
 
 #include "common/error.h"
 #include "common/files.h"
@@ -17,23 +16,19 @@
 #include "geometry/tilt_box_walls.h"
 #include "io/stl.h"
 #include "liggghts/tilt_deck.h"
+#include "tests/liggghts/hold_tilt_support.h"
 
 namespace fs = std::filesystem;
 using namespace cs;
+using namespace cs::test;
 
 namespace {
 
 experiment::TiltExperiment tilt(const std::string& name) {
-  return experiment::read_tilt_experiment(fs::path(CARGOSLIP_SOURCE_DIR) / "experiments" / (name + ".toml"));
+  return experiment::read_tilt_experiment(experiment_file(name));
 }
 
-fs::path scratch(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("cs-tilt-deck-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
-bool has(const std::string& t, const std::string& what) { return t.find(what) != std::string::npos; }
+fs::path scratch(const std::string& name) { return scratch_dir("cs-tilt-deck-" + name); }
 
 }  // namespace
 
@@ -122,8 +117,7 @@ TEST(TiltDeck, TestBoxMeshMaterialPourStrikeAndTilt) {
   EXPECT_EQ(d.phase_dumps,
             (std::vector<std::string>{"phase_fill.dump", "phase_settle.dump", "phase_rest.dump", "phase_tilt.dump"}));
   // Run boundaries (deck.h): every run continues without a set-up unless a fix, region or dump changed.
-  EXPECT_FALSE(std::regex_search(t, std::regex("(^|\n)run [^\n]*\n(?!variable cs_pre string no\n)")));
-  EXPECT_FALSE(std::regex_search(t, std::regex("(^|\n)run (?![^\n]* pre \\$\\{cs_pre\\} post no\n)")));
+  expect_runs_set_up_only_when_asked(t);
   EXPECT_TRUE(has(t, "rotate origin 0 0 0 axis 0 -1 0 period " + liggghts::deck_number(2 * M_PI / d.rate) +
                          "\nvariable cs_pre string yes\n"));
   EXPECT_TRUE(has(t, "CS_DONE"));

@@ -11,33 +11,22 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
-#include <set>
 
 #include "common/files.h"
 #include "experiment/tilt_experiment.h"
 #include "experiment/tilt_run.h"
-#include "io/stl.h"
 #include "liggghts/tilt_liggghts.h"
+#include "tests/liggghts/hold_tilt_support.h"
 #include "tests/require_tool.h"
 
 namespace fs = std::filesystem;
 using namespace cs;
-
-namespace {
-
-std::set<std::string> keys(const nlohmann::json& j) {
-  std::set<std::string> k;
-  for (auto it = j.begin(); it != j.end(); ++it) k.insert(it.key());
-  return k;
-}
-
-}  // namespace
+using namespace cs::test;
 
 TEST(TiltLiggghts, TestBoxEndToEndLikeOurEngine) {
   CS_REQUIRE_LIGGGHTS();
-  const auto x = experiment::read_tilt_experiment(fs::path(CARGOSLIP_SOURCE_DIR) / "experiments/tilt-box-test.toml");
-  const fs::path base = fs::temp_directory_path() / ("cs-tilt-liggghts-" + std::to_string(::getpid()));
-  fs::remove_all(base);
+  const auto x = experiment::read_tilt_experiment(experiment_file("tilt-box-test"));
+  const fs::path base = scratch_dir("cs-tilt-liggghts");
   experiment::TiltOptions opt;
   opt.quiet = true;
   opt.plots = false;
@@ -48,9 +37,7 @@ TEST(TiltLiggghts, TestBoxEndToEndLikeOurEngine) {
 
   // The same summary keys as our engine's, plus "engine" (with the differences); the same files,
   // plus the deck, the log and the README saying what differs.
-  auto k = keys(r.summary);
-  EXPECT_EQ(k.erase("engine"), 1u);
-  EXPECT_EQ(k, keys(ours.summary));
+  expect_our_keys_plus_engine(r.summary, ours.summary);
   EXPECT_EQ(keys(r.summary["charge"]), keys(ours.summary["charge"]));
   for (const char* f : {"summary.json", "timeseries.csv", "surface_profile.csv", "final.h5", "experiment.toml",
                         "snapshots.h5", "README.md", "liggghts/in.cargoslip", "liggghts/log.liggghts", "liggghts/box.stl"})
@@ -80,15 +67,10 @@ TEST(TiltLiggghts, TestBoxEndToEndLikeOurEngine) {
   // The tilt: the mesh at the end of the rotation is the level box turned 75 deg about the hinge,
   // the end x = length raised (the floor's normal 75 deg from z, leaning towards -x); the series
   // reaches 75 deg.
-  std::optional<fs::path> turned;
-  for (const auto& de : fs::directory_iterator(base / "liggghts" / "liggghts"))
-    if (de.path().filename().string().rfind("tilt_end", 0) == 0) turned = de.path();
-  ASSERT_TRUE(turned);
-  const auto tris = io::read_stl(*turned);
-  ASSERT_FALSE(tris.empty());
-  const auto n = (tris[0].b - tris[0].a).cross(tris[0].c - tris[0].a).normalized();  // the floor's first triangle
-  EXPECT_NEAR(std::acos(std::min(1.0, std::fabs(n.z()))) * 180 / M_PI, 75.0, 1e-3);
-  EXPECT_LT(n.x() * n.z(), 0);  // the floor's normal leans towards the hinge: the far end is up
+  const auto n = first_mesh_normal(base / "liggghts" / "liggghts", "tilt_end");  // the floor's first triangle
+  ASSERT_TRUE(n);
+  EXPECT_NEAR(tilt_from_vertical_deg(*n), 75.0, 1e-3);
+  EXPECT_LT(n->x() * n->z(), 0);  // the floor's normal leans towards the hinge: the far end is up
   double max_angle = 0;
   for (const auto& s : r.series) max_angle = std::max(max_angle, s.angle);
   EXPECT_NEAR(max_angle * 180 / M_PI, 75.0, 1e-6);
