@@ -100,7 +100,7 @@ EvalResult eval_result_from_hold(const experiment::HoldOutcome& out) {
 
 HoldEvaluator::HoldEvaluator(const std::string& hold_path, const std::string& material_path, engines::Engine engine,
                              int threads)
-    : engine_(std::move(engine)), threads_(threads), path_(hold_path) {
+    : EngineRunEvaluator(hold_path, threads), engine_(std::move(engine)) {
   std::string text;
   hold_ = read_hold(hold_path, &text);
   material_ = apply_calibration_material(hold_, material_path);
@@ -113,8 +113,6 @@ void HoldEvaluator::set_checkpoints(const std::string& dir, double every_s) {
   const RunCheckpoints cp = checked_checkpoints(dir, every_s);
   if (engine_.kind == engines::EngineKind::cargoslip) checkpoints_ = cp;
 }
-
-void HoldEvaluator::set_progress(double every_s) { progress_every_ = checked_progress_interval(every_s); }
 
 EvalResult HoldEvaluator::evaluate(const EvalRequest& req) {
   const experiment::RigOverrides o = hold_overrides(req, threads_);

@@ -23,7 +23,7 @@ namespace cs::calib {
 /// (and cog_shift_at_max_roll_m, moved_mass_kg); an onset not found is not measurable, with why.
 EvalResult eval_result_from_hold(const experiment::HoldOutcome& out);
 
-class HoldEvaluator final : public Evaluator {
+class HoldEvaluator final : public EngineRunEvaluator {
  public:
   /// The hold experiment at hold_path (InputError "--hold = PATH: ..." unless kind = "hold"), with
   /// the calibration's material file applied where material_path is not empty: everything but mu_s
@@ -38,21 +38,15 @@ class HoldEvaluator final : public Evaluator {
   std::vector<std::string> parameter_names() const override { return {"mu_s", "mu_r"}; }
   /// Our engine's runs only (LIGGGHTS runs cannot checkpoint).
   void set_checkpoints(const std::string& dir, double every_s) override;
-  void set_progress(double every_s) override;
   /// Where the material came from and what follows the requests, for prediction.json.
   const nlohmann::json& material() const { return material_; }
   std::string kind() const override { return "hold"; }
-  std::string experiment_name() const override { return path_; }
 
  private:
   experiment::HoldExperiment hold_;
   engines::Engine engine_;
-  int threads_;
-  std::string path_;
   std::string hash_;
   nlohmann::json material_;
-  RunCheckpoints checkpoints_;  // dir empty: none
-  double progress_every_ = 0;   // 0: quiet
 };
 
 }  // namespace cs::calib

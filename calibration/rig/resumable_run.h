@@ -61,9 +61,10 @@ inline double checked_progress_interval(double every_s) {
   return every_s;
 }
 
-/// What the evaluators that run our engine in-process share (the rig's and the tilting box's): the
+/// What the evaluators of one experiment run share (the rig's, the tilting box's and the hold's): the
 /// experiment file they were made from, the threads of each run, where an unfinished run keeps its
-/// checkpoints and how often it reports progress, and the parameters a request may set.
+/// checkpoints and how often it reports progress, and the parameters a request may set (the hold's
+/// evaluator narrows them to mu_s and mu_r).
 class EngineRunEvaluator : public Evaluator {
  public:
   EngineRunEvaluator(std::string path, int threads) : path_(std::move(path)), threads_(threads) {}
