@@ -16,6 +16,9 @@ the point's position along the valley (0 at the low-mu_s end, 1 at the high-mu_s
 change over the pooled sd. A target whose separation is large breaks the valley: it tells apart
 parameter sets the rig's four angles cannot. The four angles themselves are in the table as the
 check: along their own valley their separation should be small.
+Also OUT_DIR/valley-crossing-slide-rules.csv: the tilt box's separation under each of the 27 slide
+rules of its sensitivity grid (speed, mass and duration each x0.5, x1, x2; summary.json's
+slide_angle_sensitivity.rules), so that the answer can be seen not to hang on the one rule.
 The rule (fixed 2026-12-22 before any run): the separation is the end-to-end difference of means
 over the pooled replicate sd; a target "breaks the valley" when |separation| > 2 + 2 x its standard
 error (a change of two replicate sd, beyond the seed noise of the estimate itself).
@@ -119,12 +122,64 @@ def main(runs, out, plot=False):
         w = csv.DictWriter(fh, fieldnames=list(table[0].keys()))
         w.writeheader(); w.writerows(table)
     os.replace(tmp, os.path.join(out, "valley-crossing.csv"))
+    write_rule_grid(runs, out, points)
     if plot:
         write_plot(os.path.join(out, "valley-crossing.png"), by, table, points, pos)
     for r in table:
         print("%-5s %-28s sd %8.4g  sep %6.2f +- %4.2f  line %6.2f  breaks %s" % (
             r["experiment"], r["target"], r["pooled_sd"], r["separation_end_to_end"], r["separation_se"],
             r["line_fit_change_over_sd"], r["breaks_valley"]))
+
+def separation(values_at, points):
+    """(end-to-end separation over the pooled replicate sd, its standard error, pooled sd)."""
+    ss = dof = 0.0
+    for vs in values_at.values():
+        if len(vs) > 1:
+            m = sum(vs) / len(vs)
+            ss += sum((v - m) ** 2 for v in vs); dof += len(vs) - 1
+    sd = math.sqrt(ss / dof) if dof > 0 else float("nan")
+    lo, hi = points[0], points[-1]
+    if lo not in values_at or hi not in values_at or not sd > 0:
+        return float("nan"), float("nan"), sd
+    mean = lambda p: sum(values_at[p]) / len(values_at[p])
+    return ((mean(hi) - mean(lo)) / sd, math.sqrt(1 / len(values_at[lo]) + 1 / len(values_at[hi])), sd)
+
+def write_rule_grid(runs, out, points):
+    """The tilt box's separation under every rule of its slide-rule grid (one row a rule)."""
+    rx = re.compile(r"^tilt-mus([0-9.]+)-mur([0-9.]+)-seed(\d+)$")
+    by_rule = defaultdict(lambda: defaultdict(list))
+    missing = defaultdict(int)
+    for name in sorted(os.listdir(runs)):
+        m = rx.match(name)
+        f = os.path.join(runs, name, "summary.json")
+        if not m or not os.path.exists(f):
+            continue
+        p = (float(m.group(1)), float(m.group(2)))
+        sens = get(json.load(open(f)), "slide_angle_sensitivity") or {}
+        base = next((r for r in sens.get("one_at_a_time", []) if r.get("variant") == "rule"), None)
+        if base is None:
+            continue
+        for r in sens.get("rules", []):
+            # a rule by its place in the grid: its factors on the stated rule (the mass is a fraction
+            # of each box's own content, so it differs a little from run to run)
+            key = tuple(round(r[q] / base[q], 3) for q in ("speed_m_s", "mass_kg", "duration_s"))
+            if r.get("found") and r.get("slide_angle_deg") is not None:
+                by_rule[key][p].append(r["slide_angle_deg"])
+            else:
+                missing[key] += 1
+    if not by_rule:
+        return
+    rows = []
+    for key in sorted(by_rule):
+        sep, se, sd = separation(by_rule[key], points)
+        rows.append(dict(speed_factor=key[0], mass_factor=key[1], duration_factor=key[2], pooled_sd=sd,
+                         separation_end_to_end=sep, separation_se=se, runs_without_slide=missing.get(key, 0),
+                         breaks_valley="" if math.isnan(sep) else ("yes" if abs(sep) > 2 + 2 * se else "no")))
+    tmp = os.path.join(out, "valley-crossing-slide-rules.csv.tmp")
+    with open(tmp, "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0].keys()))
+        w.writeheader(); w.writerows(rows)
+    os.replace(tmp, os.path.join(out, "valley-crossing-slide-rules.csv"))
 
 def write_plot(path, by, table, points, pos):
     import matplotlib
