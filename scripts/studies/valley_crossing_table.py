@@ -90,18 +90,8 @@ def main(runs, out, plot=False):
     table = []
     for key in sorted(by, key=lambda k: (k[0], [t for t, _ in RIG + [("discharge_rate_kg_s", "")] + TILT].index(k[1]))):
         g = by[key]
-        ss = dof = 0.0
-        for vs in g.values():
-            if len(vs) > 1:
-                m = sum(vs) / len(vs)
-                ss += sum((v - m) ** 2 for v in vs); dof += len(vs) - 1
-        sd = math.sqrt(ss / dof) if dof > 0 else float("nan")
-        lo, hi = points[0], points[-1]
+        sep, se, sd, dof = separation(g, points)
         means = {p: sum(v) / len(v) for p, v in g.items()}
-        sep = se = float("nan")
-        if lo in g and hi in g and sd > 0:
-            sep = (means[hi] - means[lo]) / sd
-            se = math.sqrt(1 / len(g[lo]) + 1 / len(g[hi]))
         # straight line through every run against the position along the valley
         xs = [pos[p] for p, vs in g.items() for _ in vs]
         ys = [v for p, vs in g.items() for v in vs]
@@ -131,7 +121,8 @@ def main(runs, out, plot=False):
             r["line_fit_change_over_sd"], r["breaks_valley"]))
 
 def separation(values_at, points):
-    """(end-to-end separation over the pooled replicate sd, its standard error, pooled sd)."""
+    """(end-to-end separation over the pooled replicate sd, its standard error, the pooled sd, its
+    degrees of freedom) of one target's values at each valley point."""
     ss = dof = 0.0
     for vs in values_at.values():
         if len(vs) > 1:
@@ -140,9 +131,9 @@ def separation(values_at, points):
     sd = math.sqrt(ss / dof) if dof > 0 else float("nan")
     lo, hi = points[0], points[-1]
     if lo not in values_at or hi not in values_at or not sd > 0:
-        return float("nan"), float("nan"), sd
+        return float("nan"), float("nan"), sd, dof
     mean = lambda p: sum(values_at[p]) / len(values_at[p])
-    return ((mean(hi) - mean(lo)) / sd, math.sqrt(1 / len(values_at[lo]) + 1 / len(values_at[hi])), sd)
+    return ((mean(hi) - mean(lo)) / sd, math.sqrt(1 / len(values_at[lo]) + 1 / len(values_at[hi])), sd, dof)
 
 def write_rule_grid(runs, out, points):
     """The tilt box's separation under every rule of its slide-rule grid (one row a rule)."""
@@ -171,7 +162,7 @@ def write_rule_grid(runs, out, points):
         return
     rows = []
     for key in sorted(by_rule):
-        sep, se, sd = separation(by_rule[key], points)
+        sep, se, sd, _ = separation(by_rule[key], points)
         rows.append(dict(speed_factor=key[0], mass_factor=key[1], duration_factor=key[2], pooled_sd=sd,
                          separation_end_to_end=sep, separation_se=se, runs_without_slide=missing.get(key, 0),
                          breaks_valley="" if math.isnan(sep) else ("yes" if abs(sep) > 2 + 2 * se else "no")))
