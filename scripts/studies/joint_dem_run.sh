@@ -4,6 +4,8 @@
 # known truth with seed 9001 (the searches' seeds start at 101), then the rig's angles alone on the
 # same run database, so that the two 95 % regions can be compared on the same runs.
 #   scripts/studies/joint_dem_run.sh [TRUTH ...]      TRUTH = MU_S:MU_R (default 0.7:0.6 0.45:0.35)
+# The table: python3 scripts/studies/joint_dem_table.py results/calibration/joint/*/ (checked on the
+# synthetic pair: results/calibration/joint-synthetic/ gives its README's 1.6 % against 2.6 %).
 # Per truth, in results/calibration/joint/<mus>-<mur>/: the two measured files (made by `grid
 # --point ... --write-measured`, one run each, uncertainty 0.5 deg: the rate study's margin, a choice
 # made 2026-12-22 before any of these runs), joint/ and rig-alone/. Every command resumes: the run
