@@ -2,7 +2,7 @@
 """The joint calibration study's table (issue 33, acceptance 3): for each truth, the joint calibration
 (rig + tilting box) beside the rig's angles alone on the same run database.
 
-    python3 scripts/studies/joint_dem_table.py DIR [DIR ...] [--csv OUT.csv]
+    python3 scripts/studies/joint_dem_table.py DIR [DIR ...] [--csv OUT.csv] [--json]
 
 Each DIR is one truth's folder of scripts/studies/joint_dem_run.sh (results/calibration/joint/<mus>-<mur>/,
 or the synthetic pair's results/calibration/joint-synthetic/), holding joint/calibration.json and
@@ -39,7 +39,7 @@ def row(folder, which):
         interim=d.get("interim", False),
         chi2_contributions=contrib)
 
-def main(folders, out_csv):
+def main(folders, out_csv, as_json=False):
     rows = []
     for folder in folders:
         alone = row(folder, "rig-alone")
@@ -55,10 +55,10 @@ def main(folders, out_csv):
     keys = []
     for r in rows:
         keys += [k for k in r if k not in keys]
-    print("| " + " | ".join(keys) + " |")
-    print("|" + " --- |" * len(keys))
-    for r in rows:
-        print("| " + " | ".join("%.4g" % r[k] if isinstance(r.get(k), float) else str(r.get(k, "")) for k in keys) + " |")
+    if as_json:
+        print(json.dumps({"calibrations": rows}))
+    else:
+        print_markdown(rows, keys)
     if out_csv:
         tmp = out_csv + ".tmp"
         with open(tmp, "w", newline="") as fh:
@@ -66,11 +66,19 @@ def main(folders, out_csv):
             w.writeheader(); w.writerows(rows)
         os.replace(tmp, out_csv)
 
+def print_markdown(rows, keys):
+    print("| " + " | ".join(keys) + " |")
+    print("|" + " --- |" * len(keys))
+    for r in rows:
+        print("| " + " | ".join("%.4g" % r[k] if isinstance(r.get(k), float) else str(r.get(k, "")) for k in keys) + " |")
+
 if __name__ == "__main__":
     args = sys.argv[1:]
     out = None
     if "--csv" in args:
         i = args.index("--csv"); out = args[i + 1]; del args[i:i + 2]
+    as_json = "--json" in args
+    args = [a for a in args if a != "--json"]
     if not args:
         sys.exit(__doc__)
-    main(args, out)
+    main(args, out, as_json)

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Which test breaks the default rig's valley (issue 33): the table of the valley-crossing study.
 
-    python3 scripts/studies/valley_crossing_table.py RUNS_DIR OUT_DIR [--plot]
+    python3 scripts/studies/valley_crossing_table.py RUNS_DIR OUT_DIR [--plot] [--json]
 
-(--plot: also OUT_DIR/valley-crossing.png, every target's runs and means along the valley, in units of
+(--json: the table's rows as one JSON object on stdout instead of the text lines; --plot: also
+OUT_DIR/valley-crossing.png, every target's runs and means along the valley, in units of
 its pooled replicate sd about the valley's mean, with matplotlib: run it with /usr/bin/python3.)
 
 Reads RUNS_DIR/{rig,tilt}-mus<A>-mur<B>-seed<S>/summary.json (scripts/studies/valley_crossing_run.sh)
@@ -50,7 +51,7 @@ def tilt_value(d, path):
         return fractions.get(path[len(head):])
     return get(d, path)
 
-def main(runs, out, plot=False):
+def main(runs, out, plot=False, as_json=False):
     rx = re.compile(r"^(rig|tilt)-mus([0-9.]+)-mur([0-9.]+)-seed(\d+)$")
     rows = []
     for name in sorted(os.listdir(runs)):
@@ -115,6 +116,10 @@ def main(runs, out, plot=False):
     write_rule_grid(runs, out, points)
     if plot:
         write_plot(os.path.join(out, "valley-crossing.png"), by, table, points, pos)
+    if as_json:
+        clean = lambda v: None if isinstance(v, float) and math.isnan(v) else v
+        print(json.dumps({"targets": [{k: clean(v) for k, v in r.items()} for r in table]}))
+        return
     for r in table:
         print("%-5s %-28s sd %8.4g  sep %6.2f +- %4.2f  line %6.2f  breaks %s" % (
             r["experiment"], r["target"], r["pooled_sd"], r["separation_end_to_end"], r["separation_se"],
@@ -206,7 +211,7 @@ def write_plot(path, by, table, points, pos):
     os.replace(tmp, path)
 
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if a != "--plot"]
+    args = [a for a in sys.argv[1:] if a not in ("--plot", "--json")]
     if len(args) != 2:
         sys.exit(__doc__)
-    main(args[0], args[1], plot="--plot" in sys.argv)
+    main(args[0], args[1], plot="--plot" in sys.argv, as_json="--json" in sys.argv)
