@@ -26,6 +26,10 @@ reported and nothing is extrapolated).
 import csv, json, math, os, sys
 from collections import defaultdict
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import study_args  # noqa: E402
+import student_t  # noqa: E402
+
 QUANTITIES = [("cog_shift_m", "m", 0.10), ("cog_shift_at_max_roll_m", "m", 0.10), ("pile_repose_deg", "deg", 1.0),
               ("onset_above_baseline_deg", "deg", 1.0), ("onset_deg", "deg", 1.0)]
 GROUP = ("mu_s", "mu_r", "fill_t_h", "rolling_torque_frame", "rolling_at_walls")
@@ -33,19 +37,8 @@ D_TARGET = 0.05  # [m] the paper's grain
 
 
 def t975(dof):
-    """Two-sided 95 % quantile of Student's t (table, linear in 1/dof between entries)."""
-    table = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262,
-             10: 2.228, 12: 2.179, 15: 2.131, 20: 2.086, 30: 2.042, 60: 2.000}
-    if dof <= 0:
-        return float("inf")
-    keys = sorted(table)
-    if dof >= keys[-1]:
-        return 1.96 + (table[keys[-1]] - 1.96) * keys[-1] / dof
-    for lo, hi in zip(keys, keys[1:]):
-        if lo <= dof <= hi:
-            w = (1 / dof - 1 / hi) / (1 / lo - 1 / hi)
-            return w * table[lo] + (1 - w) * table[hi]
-    return table[keys[0]]
+    """Two-sided 95 % quantile of Student's t (student_t.py); infinite without dof."""
+    return student_t.t_quantile(0.975, dof) if dof > 0 else float("inf")
 
 
 def num(v):
@@ -157,12 +150,7 @@ def main(path, as_json, out_csv):
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    out = None
-    if "--csv" in args:
-        i = args.index("--csv"); out = args[i + 1]; del args[i:i + 2]
-    as_json = "--json" in args
-    args = [a for a in args if a != "--json"]
+    args, opts, flags = study_args.parse(sys.argv[1:], options=("--csv",), flags=("--json",))
     if len(args) != 1:
         sys.exit(__doc__)
-    main(args[0], as_json, out)
+    main(args[0], flags["--json"], opts["--csv"])

@@ -13,6 +13,9 @@ row is its box fraction over the rig-alone one's: below 1, the tilting box narro
 """
 import csv, json, os, sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import study_args  # noqa: E402
+
 def row(folder, which):
     f = os.path.join(folder, which, "calibration.json")
     if not os.path.exists(f):
@@ -73,12 +76,7 @@ def print_markdown(rows, keys):
         print("| " + " | ".join("%.4g" % r[k] if isinstance(r.get(k), float) else str(r.get(k, "")) for k in keys) + " |")
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    out = None
-    if "--csv" in args:
-        i = args.index("--csv"); out = args[i + 1]; del args[i:i + 2]
-    as_json = "--json" in args
-    args = [a for a in args if a != "--json"]
+    args, opts, flags = study_args.parse(sys.argv[1:], options=("--csv",), flags=("--json",))
     if not args:
         sys.exit(__doc__)
-    main(args, out, as_json)
+    main(args, opts["--csv"], flags["--json"])
