@@ -3,6 +3,7 @@
 2026-12-22 before any run of the 100 mm or 75 mm rung existed (only 150 mm runs had been made):
 
     python3 scripts/studies/hold_ladder_extrapolate.py results/hold/ladder/ladder.csv [--json] [--csv OUT]
+    python3 scripts/studies/hold_ladder_extrapolate.py --self-test   # the intervals' coverage on known lines
 
 The rule. Runs are grouped by what they model (mu_s, mu_r, the fill rate, the rolling-torque frame and
 the walls' spin rule), across grain diameters; each group's quantities are extrapolated on their own:
@@ -149,7 +150,26 @@ def main(path, as_json, out_csv):
         os.replace(tmp, out_csv)
 
 
+def self_test(draws=3000):
+    """The 95 % interval at 50 mm on constructed ladders with a known line (shift = 1.0 + 2.0 d, replicate
+    sd 0.02 m, 3 seeds a rung): its coverage with three rungs (150, 100, 75 mm) and with two."""
+    import random
+    random.seed(7)
+    out = {}
+    for ds in ((0.15, 0.1, 0.075), (0.15, 0.1)):
+        hit = 0
+        for _ in range(draws):
+            rungs = {d: [1.0 + 2.0 * d + random.gauss(0, 0.02) for _ in range(3)] for d in ds}
+            lo, hi = extrapolate(rungs, 0.1)["ci95_at_50mm"]
+            hit += lo <= 1.0 + 2.0 * D_TARGET <= hi
+        out["%d rungs" % len(ds)] = hit / draws
+    print(json.dumps({"coverage_of_the_95pct_interval": out, "draws": draws}))
+
+
 if __name__ == "__main__":
+    if "--self-test" in sys.argv:
+        self_test()
+        sys.exit(0)
     args, opts, flags = study_args.parse(sys.argv[1:], options=("--csv",), flags=("--json",))
     if len(args) != 1:
         sys.exit(__doc__)
