@@ -165,11 +165,11 @@ std::vector<dem::Vec3> positions_from_flat(const std::vector<double>& x) {
   return v;
 }
 
-void restore_feed(BoxInserter& feed, const CheckpointFile& ckpt) {
+void restore_feed(BoxInserter& feed, const nlohmann::json& seq, const std::string& where) {
   try {
-    feed.restore(ckpt.seq.at("feed"));
+    feed.restore(seq.at("feed"));
   } catch (const std::exception& x) {
-    throw InputError("--resume " + ckpt.where + ": the feed's state cannot be read (" + x.what() + ")");
+    throw InputError("--resume " + where + ": the feed's state cannot be read (" + x.what() + ")");
   }
 }
 
@@ -199,9 +199,10 @@ void remove_checkpoint(const std::optional<RunFolder>& folder, const std::option
 }
 
 std::unique_ptr<SnapshotSeries> open_snapshot_series(const std::optional<RunFolder>& folder, bool snapshots,
-                                                     const std::optional<CheckpointFile>& ckpt) {
+                                                     const nlohmann::json* resumed_seq) {
   if (!folder || !snapshots) return nullptr;
-  if (ckpt) return std::make_unique<SnapshotSeries>(folder->dir(), ckpt->seq.at("snapshot_frames").get<std::size_t>());
+  if (resumed_seq)
+    return std::make_unique<SnapshotSeries>(folder->dir(), resumed_seq->at("snapshot_frames").get<std::size_t>());
   return std::make_unique<SnapshotSeries>(folder->dir());
 }
 

@@ -83,7 +83,7 @@ std::vector<ResumeInput> experiment_resume_inputs(const Experiment& e, const std
 /// (also an input this run has that the checkpoint lacks).
 void check_resume_inputs(const std::string& where, const nlohmann::json& saved, const std::vector<ResumeInput>& now);
 
-// ---------------------------------------------------------------- what the hold and the tilt share
+// ---------------------------------------------------------------- what the runs' sequences share (rig, hold, tilt)
 class CheckpointSchedule;
 /// The fields every hold or tilt checkpoint's sequence state starts with: the inputs, the phase's
 /// progress, the phases done and the feed's state.
@@ -100,9 +100,9 @@ void read_sequence_state_tail(const nlohmann::json& c, CheckpointSchedule& sched
 std::vector<double> flat_positions(const std::vector<dem::Vec3>& x);
 /// The positions back from such an array (three numbers each).
 std::vector<dem::Vec3> positions_from_flat(const std::vector<double>& x);
-/// A resumed run's feed as the checkpoint left it (InputError naming the file if its state cannot
-/// be read).
-void restore_feed(BoxInserter& feed, const CheckpointFile& ckpt);
+/// A resumed run's feed as its checkpoint's sequence state `seq` left it (InputError naming the
+/// checkpoint `where` if that state cannot be read).
+void restore_feed(BoxInserter& feed, const nlohmann::json& seq, const std::string& where);
 /// The run folder of a run (none without out_dir); a resumed run continues its partial folder.
 void open_run_folder(std::optional<RunFolder>& folder, const std::optional<std::filesystem::path>& out_dir,
                      bool resume);
@@ -118,9 +118,9 @@ std::function<void(const PhaseProgress&)> checkpoint_hook(CheckpointSchedule& sc
 /// A finished run's checkpoint removed from its folder (it needs none).
 void remove_checkpoint(const std::optional<RunFolder>& folder, const std::optional<std::filesystem::path>& out_dir);
 /// The run's snapshot series in its run folder (none without a folder or without snapshots); a
-/// resumed run's continues after the checkpoint's frames.
+/// resumed run's (resumed_seq: its checkpoint's sequence state) continues after the checkpoint's frames.
 std::unique_ptr<SnapshotSeries> open_snapshot_series(const std::optional<RunFolder>& folder, bool snapshots,
-                                                     const std::optional<CheckpointFile>& ckpt);
+                                                     const nlohmann::json* resumed_seq);
 
 
 

@@ -208,7 +208,7 @@ void follow_the_pile(BoxInserter& feed, const HoldExperiment& h, double& spout_b
 void restore_from_checkpoint(dem::Simulation& sim, BoxInserter& feed, analysis::SlipMonitor& monitor,
                              const CheckpointFile& ckpt, const std::vector<HoldSample>& series) {
   sim.load_state(ckpt.state);
-  restore_feed(feed, ckpt);
+  restore_feed(feed, ckpt.seq, ckpt.where);
   // The slip monitor's samples are the time series' (one per at-rest check).
   std::vector<double> t, a;
   std::array<std::vector<double>, 3> m;
@@ -330,7 +330,7 @@ HoldOutcome run_hold(const HoldExperiment& e0, const RigOverrides& o, const Hold
   if (start.ckpt) restore_from_checkpoint(sim, feed, monitor, *start.ckpt, out.series);
 
   if (folder) write_experiment_as_run(*folder, e, e0.base.source);
-  std::unique_ptr<SnapshotSeries> series = open_snapshot_series(folder, opt.snapshots, start.ckpt);
+  std::unique_ptr<SnapshotSeries> series = open_snapshot_series(folder, opt.snapshots, start.ckpt ? &start.ckpt->seq : nullptr);
 
   std::string phase_name;
   analysis::DisplacementMonitor displaced;  // the rule-free curve, from the roll's start

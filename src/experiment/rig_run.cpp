@@ -244,12 +244,7 @@ void load_start(dem::Simulation& sim, BoxInserter& feed, const RigStart& s, cons
   }
   if (r.at) {
     sim.load_state(r.state);
-    try {
-      feed.restore(r.seq.at("feed"));
-    } catch (const std::exception& x) {
-      throw InputError("--resume " + checkpoint_path(*opt.out_dir).string() + ": the feed's state cannot be read (" +
-                       x.what() + ")");
-    }
+    restore_feed(feed, r.seq, checkpoint_path(*opt.out_dir).string());
   }
 }
 
@@ -397,7 +392,7 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   check_run_options(e, opt, start.restarting);
 
   std::optional<RunFolder> folder;
-  if (opt.out_dir) folder.emplace(*opt.out_dir, opt.resume ? RunFolder::Start::Continue : RunFolder::Start::Fresh);
+  open_run_folder(folder, opt.out_dir, opt.resume);
   const std::string as_run = to_toml(e, "");
 
   RigSequenceState seq;
@@ -413,11 +408,8 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
   BoxInserter feed(e.feed, e.particle, e.charge_particles(), sc.particle_material, e.seed);
   load_start(sim, feed, start, resume, e, opt);
   if (folder) write_experiment_as_run(*folder, e, e0);
-  std::unique_ptr<SnapshotSeries> series;
-  if (folder && opt.snapshots)
-    series = resume.at ? std::make_unique<SnapshotSeries>(folder->dir(),
-                                                          resume.seq.at("snapshot_frames").get<std::size_t>())
-                       : std::make_unique<SnapshotSeries>(folder->dir());
+  std::unique_ptr<SnapshotSeries> series =
+      open_snapshot_series(folder, opt.snapshots, resume.at ? &resume.seq : nullptr);
 
   SequenceRunner runner(e, sc, &feed, progress);
   SequenceHooks hooks;
@@ -426,13 +418,9 @@ RigOutcome run_rig(const Experiment& e0, const RigOverrides& o, const RunOptions
     if (seq.watching_discharge)
       seq.bottom_count.emplace_back(s.time(), count_below(s.particles(), e.rig.z_middle_floor));
   };
-  if (folder && schedule.enabled()) {
-    hooks.checkpoint = [&](const PhaseProgress& pr) {
-      if (!schedule.due()) return;
-      nlohmann::json c = rig_checkpoint(pr, as_run, e, e0, out, feed, seq, series ? series->frames() : 0);
-      schedule.write(*folder, *opt.out_dir, sim.save_state(), std::move(c), opt.after_checkpoint);
-    };
-  }
+  hooks.checkpoint = checkpoint_hook(schedule, folder, opt.out_dir, sim, [&](const PhaseProgress& pr) {
+    return rig_checkpoint(pr, as_run, e, e0, out, feed, seq, series ? series->frames() : 0);
+  }, opt.after_checkpoint);
   const std::size_t first = start.first;
   for (std::size_t i = first; i < e.phases.size(); ++i) {
     const PhaseSpec& ph = e.phases[i];

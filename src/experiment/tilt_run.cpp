@@ -263,7 +263,7 @@ namespace {
 // A resumed run's engine and feed as the checkpoint left them.
 void restore_from_checkpoint(dem::Simulation& sim, BoxInserter& feed, const CheckpointFile& ckpt) {
   sim.load_state(ckpt.state);
-  restore_feed(feed, ckpt);
+  restore_feed(feed, ckpt.seq, ckpt.where);
 }
 
 // The progress line's time left is the whole run's: each phase weighed by its particle-steps at
@@ -334,7 +334,7 @@ TiltOutcome run_tilt(const TiltExperiment& e0, const RigOverrides& o, const Tilt
   if (st.before) displaced = analysis::DisplacementMonitor(st.before->id, st.before->x, tilt_pose(x, 0), x.slide.moved_distance);
 
   if (folder) write_experiment_as_run(*folder, e, e0.base.source);
-  std::unique_ptr<SnapshotSeries> series = open_snapshot_series(folder, opt.snapshots, start.ckpt);
+  std::unique_ptr<SnapshotSeries> series = open_snapshot_series(folder, opt.snapshots, start.ckpt ? &start.ckpt->seq : nullptr);
   std::string phase_name;
   SequenceRunner runner(e, sc, &feed, progress);
   weigh_phases(runner, x);
